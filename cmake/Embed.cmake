@@ -1,0 +1,22 @@
+# isolayer_embed(TARGET NAME FILE...): compiles the files into TARGET as a table
+# `isolayer::embedded::files()` of {name, text}, so executables need no source tree at run time
+# (schemas, the default pipeline file).
+function(isolayer_embed target)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/${target}_embedded.cpp)
+  set(body "#include \"embedded.h\"\nnamespace isolayer::embedded {\n")
+  set(table "")
+  set(i 0)
+  foreach(f ${ARGN})
+    file(READ ${f} hex HEX)
+    string(REGEX REPLACE "([0-9a-f][0-9a-f])" "0x\\1," hex "${hex}")
+    get_filename_component(name ${f} NAME)
+    string(APPEND body "static const unsigned char data${i}[] = {${hex} 0x00};\n")
+    string(APPEND table "    {\"${name}\", std::string_view(reinterpret_cast<const char*>(data${i}), sizeof(data${i}) - 1)},\n")
+    math(EXPR i "${i} + 1")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${f})
+  endforeach()
+  string(APPEND body "const std::vector<File>& files() {\n  static const std::vector<File> all = {\n${table}  };\n  return all;\n}\n}\n")
+  file(WRITE ${out}.in "${body}")
+  configure_file(${out}.in ${out} COPYONLY)
+  target_sources(${target} PRIVATE ${out})
+endfunction()

@@ -1,0 +1,19 @@
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/version.h @ONLY)
+
+# What every stage shares and no heavy geometry library: artefacts, parameters, logging,
+# the stage command line, and the mesh kernels on Eigen.
+add_library(isolayer_common STATIC
+  embedded.cpp hash.cpp log.cpp h5file.cpp schema.cpp params.cpp process_params.cpp
+  provenance.cpp stage_cli.cpp mesh_geometry.cpp cotmatrix.cpp heat_geodesics.cpp)
+target_include_directories(isolayer_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}
+  PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(isolayer_common PUBLIC Eigen3::Eigen TBB::tbb
+  PRIVATE ${HDF5_C_LIBRARIES} tomlplusplus::tomlplusplus CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::XXHASH)
+file(GLOB schema_files ${PROJECT_SOURCE_DIR}/schemas/*.json)
+isolayer_embed(isolayer_common ${schema_files} ${PROJECT_SOURCE_DIR}/pipelines/default.toml)
+
+# Mesh input and validation through CGAL, kept in its own library so that only the code
+# that reads meshes pays for CGAL's headers.
+add_library(isolayer_meshio STATIC mesh_io.cpp cgal_surface.cpp)
+target_include_directories(isolayer_meshio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(isolayer_meshio PUBLIC isolayer_common CGAL::CGAL)

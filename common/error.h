@@ -1,0 +1,20 @@
+#pragma once
+// Errors that decide a stage's exit status (DESIGN.md, "Command line"):
+// InputError -> exit 2 with its one-line message; anything else -> internal failure.
+#include <stdexcept>
+#include <string>
+
+namespace isolayer {
+
+// Bad input or bad parameters. The message is one line that names the file or the key
+// and the problem; it is printed as it is.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitInternal = 1;
+inline constexpr int kExitBadInput = 2;
+
+}  // namespace isolayer

@@ -1,0 +1,171 @@
+#pragma once
+// The artefact layer: every stage reads and writes its HDF5 files through this (DESIGN.md,
+// "Artefacts"). HDF5's C API underneath; on top, a small typed interface:
+//  - datasets of float64 or int64 with a shape, each with a `description`, a `unit` and a
+//    `checksum` attribute (XXH3 of its bytes, verified on every read);
+//  - ragged data as CSR (`<group>/data` + `<group>/offsets`);
+//  - provenance attributes on the root;
+//  - atomic writes: a temporary file renamed over the final name only by commit().
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace isolayer::h5 {
+
+enum class DType { Float64, Int64 };
+std::string_view dtype_name(DType t);
+
+using Shape = std::vector<std::uint64_t>;
+
+template <class T>
+struct Array {
+  Shape shape;
+  std::vector<T> data;
+  std::uint64_t rows() const { return shape.empty() ? 0 : shape[0]; }
+};
+
+struct DatasetInfo {
+  std::string path;
+  DType dtype;
+  Shape shape;
+  std::string description;
+  std::string unit;
+};
+
+// Who made a file from what; the runner compares these to decide what is stale.
+struct Provenance {
+  std::string stage;        // "field"
+  std::string inputs_hash;  // hash of the inputs (see inputs_hash() in provenance.h)
+  std::string params_hash;  // hash of the canonical parameter text
+  std::string params;       // the canonical parameter text itself, one "key = value" a line
+};
+
+// Root attributes every artefact carries.
+inline constexpr const char* kAttrArtefact = "artefact";
+inline constexpr const char* kAttrStage = "stage";
+inline constexpr const char* kAttrToolVersion = "tool_version";
+inline constexpr const char* kAttrInputsHash = "inputs_hash";
+inline constexpr const char* kAttrParamsHash = "params_hash";
+inline constexpr const char* kAttrParams = "params";
+inline constexpr const char* kAttrCreated = "created";
+inline constexpr const char* kAttrContentHash = "content_hash";
+
+// Row-major Eigen matrices map onto HDF5's (rows, cols) layout without copying.
+template <class T>
+using RowMatrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+class Writer {
+ public:
+  // `artefact` names the schema the file follows ("field"). Nothing appears at `path`
+  // until commit(); a Writer destroyed without commit leaves nothing behind.
+  Writer(std::filesystem::path path, std::string artefact);
+  ~Writer();
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  void write(std::string_view name, std::span<const double> data, Shape shape, std::string_view description,
+             std::string_view unit = "");
+  void write(std::string_view name, std::span<const std::int64_t> data, Shape shape, std::string_view description,
+             std::string_view unit = "");
+  // A one-dimensional dataset.
+  void write(std::string_view name, const std::vector<double>& data, std::string_view description,
+             std::string_view unit = "") {
+    write(name, std::span<const double>(data), {data.size()}, description, unit);
+  }
+  void write(std::string_view name, const std::vector<std::int64_t>& data, std::string_view description,
+             std::string_view unit = "") {
+    write(name, std::span<const std::int64_t>(data), {data.size()}, description, unit);
+  }
+  // A row-major matrix of any fixed or dynamic size.
+  template <class Derived>
+  void write_matrix(std::string_view name, const Eigen::DenseBase<Derived>& m, std::string_view description,
+                    std::string_view unit = "");
+
+  // Ragged data: items of `width` values each, item i being rows offsets[i]..offsets[i+1]
+  // of `data`. Writes <group>/data (n x width, or n when width is 1) and <group>/offsets.
+  template <class T>
+  void write_csr(std::string_view group, const std::vector<T>& data, std::uint64_t width,
+                 const std::vector<std::int64_t>& offsets, std::string_view description, std::string_view unit = "");
+
+  void attribute(std::string_view object, std::string_view name, std::string_view value);
+  void attribute(std::string_view object, std::string_view name, double value);
+  void attribute(std::string_view object, std::string_view name, std::int64_t value);
+
+  // Adds the provenance, tool version, creation time and content hash, closes the file and
+  // renames it into place. The creation time is SOURCE_DATE_EPOCH when that is set (the
+  // reproducible-builds convention), so a fixed environment gives byte-identical files.
+  void commit(const Provenance& provenance);
+
+  struct Impl;  // opaque: keeps HDF5's headers out of every includer
+
+ private:
+  Impl* impl_;
+};
+
+class Reader {
+ public:
+  // Opens an HDF5 file; throws InputError naming the file when it is missing or not HDF5.
+  explicit Reader(std::filesystem::path path);
+  ~Reader();
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+
+  // Checks the file against schemas/<artefact>.json and verifies every dataset's checksum;
+  // throws InputError with the first problem found.
+  void validate(std::string_view artefact) const;
+
+  bool has(std::string_view name) const;
+  DatasetInfo info(std::string_view name) const;
+  // Every dataset in the file, sorted by path.
+  std::vector<DatasetInfo> datasets() const;
+
+  // Reads a dataset and checks its checksum; throws InputError when it is missing, of
+  // another type or corrupt.
+  Array<double> read_doubles(std::string_view name) const;
+  Array<std::int64_t> read_ints(std::string_view name) const;
+  template <class T>
+  RowMatrix<T> read_matrix(std::string_view name) const;
+
+  std::optional<std::string> string_attribute(std::string_view object, std::string_view name) const;
+  std::optional<double> number_attribute(std::string_view object, std::string_view name) const;
+  // Every attribute of an object as text, in creation order (for inspection).
+  std::vector<std::pair<std::string, std::string>> attributes(std::string_view object) const;
+
+  Provenance provenance() const;
+
+ private:
+  std::filesystem::path path_;
+  std::int64_t file_;
+};
+
+// ---- templates ----
+
+template <class Derived>
+void Writer::write_matrix(std::string_view name, const Eigen::DenseBase<Derived>& m, std::string_view description,
+                          std::string_view unit) {
+  using T = typename Derived::Scalar;
+  using Stored = std::conditional_t<std::is_floating_point_v<T>, double, std::int64_t>;
+  const RowMatrix<Stored> copy = m.template cast<Stored>();
+  write(name, std::span<const Stored>(copy.data(), static_cast<std::size_t>(copy.size())),
+        {static_cast<std::uint64_t>(copy.rows()), static_cast<std::uint64_t>(copy.cols())}, description, unit);
+}
+
+template <class T>
+void Writer::write_csr(std::string_view group, const std::vector<T>& data, std::uint64_t width,
+                       const std::vector<std::int64_t>& offsets, std::string_view description, std::string_view unit) {
+  const std::string g(group);
+  const std::uint64_t rows = width == 0 ? 0 : data.size() / width;
+  Shape shape = width == 1 ? Shape{rows} : Shape{rows, width};
+  write(g + "/data", std::span<const T>(data), shape, description, unit);
+  write(g + "/offsets", std::span<const std::int64_t>(offsets), {offsets.size()},
+        "CSR offsets into " + g + "/data: item i is rows offsets[i] to offsets[i+1]-1");
+}
+
+}  // namespace isolayer::h5

@@ -1,0 +1,105 @@
+#include "heat_geodesics.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/SparseCholesky>
+#include <stdexcept>
+
+#include "cotmatrix.h"
+#include "mesh_geometry.h"
+
+namespace isolayer {
+namespace {
+
+// Restricts a symmetric matrix to the free vertices (free_index[i] >= 0), and returns the
+// coupling column A_fs · 1 for unit values on the fixed ones.
+void restrict(const Eigen::SparseMatrix<double>& A, const std::vector<int>& free_index, int free_count,
+              Eigen::SparseMatrix<double>& A_ff, Eigen::VectorXd& coupling) {
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(static_cast<std::size_t>(A.nonZeros()));
+  coupling = Eigen::VectorXd::Zero(free_count);
+  for (int col = 0; col < A.outerSize(); ++col)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(A, col); it; ++it) {
+      const int r = free_index[static_cast<std::size_t>(it.row())], c = free_index[static_cast<std::size_t>(col)];
+      if (r >= 0 && c >= 0)
+        t.emplace_back(r, c, it.value());
+      else if (r >= 0)
+        coupling(r) += it.value();
+    }
+  A_ff.resize(free_count, free_count);
+  A_ff.setFromTriplets(t.begin(), t.end());
+}
+
+}  // namespace
+
+Eigen::VectorXd heat_geodesics(const TriangleMesh& m, const std::vector<int>& sources,
+                               const HeatGeodesicsOptions& options) {
+  const Eigen::Index n = m.V.rows();
+  if (sources.empty()) throw std::invalid_argument("heat_geodesics: no source vertices");
+  std::vector<int> free_index(static_cast<std::size_t>(n), 0);
+  for (int s : sources) free_index.at(static_cast<std::size_t>(s)) = -1;
+  int free_count = 0;
+  for (auto& f : free_index)
+    if (f == 0) f = free_count++;
+  Eigen::VectorXd phi = Eigen::VectorXd::Zero(n);
+  if (free_count == 0) return phi;
+
+  const Eigen::SparseMatrix<double> K = cotmatrix(m);
+  const Eigen::VectorXd M = lumped_mass(m);
+  const double h = mean_edge_length(m);
+  const double t = options.time_factor * h * h;
+
+  // Heat flow for time t, one backward Euler step: (M + tK) u = 0 with u = 1 on the sources.
+  Eigen::SparseMatrix<double> heat = t * K;
+  for (Eigen::Index i = 0; i < n; ++i) heat.coeffRef(i, i) += M(i);
+  Eigen::SparseMatrix<double> heat_ff, poisson_ff;
+  Eigen::VectorXd heat_coupling, unused;
+  restrict(heat, free_index, free_count, heat_ff, heat_coupling);
+  restrict(K, free_index, free_count, poisson_ff, unused);
+
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+  solver.analyzePattern(heat_ff);  // K_ff has the same pattern: the analysis serves both
+  solver.factorize(heat_ff);
+  if (solver.info() != Eigen::Success) throw std::runtime_error("heat_geodesics: heat factorisation failed");
+  const Eigen::VectorXd u_free = solver.solve(-heat_coupling);
+  Eigen::VectorXd u = Eigen::VectorXd::Ones(n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (free_index[static_cast<std::size_t>(i)] >= 0) u(i) = u_free(free_index[static_cast<std::size_t>(i)]);
+
+  // X = -∇u / |∇u| per face, then its integrated divergence per vertex.
+  Eigen::VectorXd div = Eigen::VectorXd::Zero(n);
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    const int idx[3] = {m.F(f, 0), m.F(f, 1), m.F(f, 2)};
+    const Eigen::Vector3d p[3] = {m.V.row(idx[0]), m.V.row(idx[1]), m.V.row(idx[2])};
+    const Eigen::Vector3d nrm = (p[1] - p[0]).cross(p[2] - p[0]);
+    const double area2 = nrm.norm();
+    if (area2 <= 0) continue;
+    const Eigen::Vector3d N = nrm / area2;
+    Eigen::Vector3d grad = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) grad += u(idx[k]) * N.cross(p[(k + 2) % 3] - p[(k + 1) % 3]);
+    grad /= area2;
+    const double g = grad.norm();
+    if (g <= 0) continue;
+    const Eigen::Vector3d X = -grad / g;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d e1 = p[(k + 1) % 3] - p[k], e2 = p[(k + 2) % 3] - p[k];
+      // cot of the angles opposite e1 (at corner k+2) and e2 (at corner k+1)
+      const Eigen::Vector3d a1 = p[k] - p[(k + 2) % 3], b1 = p[(k + 1) % 3] - p[(k + 2) % 3];
+      const Eigen::Vector3d a2 = p[k] - p[(k + 1) % 3], b2 = p[(k + 2) % 3] - p[(k + 1) % 3];
+      const double cot1 = a1.dot(b1) / a1.cross(b1).norm(), cot2 = a2.dot(b2) / a2.cross(b2).norm();
+      div(idx[k]) += 0.5 * (cot1 * e1.dot(X) + cot2 * e2.dot(X));
+    }
+  }
+
+  // Poisson: K φ = -div with φ = 0 on the sources (the constant fixed by the whole set).
+  solver.factorize(poisson_ff);
+  if (solver.info() != Eigen::Success) throw std::runtime_error("heat_geodesics: Poisson factorisation failed");
+  Eigen::VectorXd rhs(free_count);
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (free_index[static_cast<std::size_t>(i)] >= 0) rhs(free_index[static_cast<std::size_t>(i)]) = -div(i);
+  const Eigen::VectorXd phi_free = solver.solve(rhs);
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (free_index[static_cast<std::size_t>(i)] >= 0) phi(i) = phi_free(free_index[static_cast<std::size_t>(i)]);
+  return phi;
+}
+
+}  // namespace isolayer

@@ -1,0 +1,28 @@
+#pragma once
+// Geodesic distance from a set of source vertices by the heat method (Crane, Weischedel,
+// Wardetzky 2013), written on Eigen. Used for δ* (Eq. 2, the distance to the base) and for
+// the in-layer distance from a layer's boundary that the path stage's rings follow.
+//
+// Why not CGAL's Heat_method_3: for several sources CGAL 5.5 fixes the constant of the
+// Poisson solution per source (min over sources of |φ - φ_s|), which pulls distances near
+// the sources towards zero. Here the sources are Dirichlet conditions (u = 1 for the heat
+// flow, φ = 0 for the Poisson solve), so the source set is treated as one region.
+#include <Eigen/Core>
+#include <vector>
+
+#include "mesh.h"
+
+namespace isolayer {
+
+struct HeatGeodesicsOptions {
+  // Diffusion time t = time_factor · h², h the mean edge length (the paper's m = 1).
+  double time_factor = 1.0;
+};
+
+// Distance from every vertex to the nearest source vertex along the surface; exactly 0 on
+// the sources. The mesh must be connected to the sources. Both solves share one symbolic
+// factorisation (the same sparsity pattern), each is factorised once.
+Eigen::VectorXd heat_geodesics(const TriangleMesh& mesh, const std::vector<int>& sources,
+                               const HeatGeodesicsOptions& options = {});
+
+}  // namespace isolayer

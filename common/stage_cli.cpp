@@ -1,0 +1,103 @@
+#include "stage_cli.h"
+
+#include <tbb/global_control.h>
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "error.h"
+#include "log.h"
+#include "process_params.h"
+#include "provenance.h"
+
+namespace isolayer {
+
+h5::Provenance StageContext::provenance() const {
+  h5::Provenance p;
+  p.stage = stage;
+  p.inputs_hash = inputs_hash(inputs);
+  p.params_hash = params_hash(process, params);
+  p.params = params_text(process, params);
+  return p;
+}
+
+namespace {
+
+nlohmann::json params_json(const Params& p) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [key, v] : p.values()) std::visit([&](const auto& x) { j[key] = x; }, v);
+  return j;
+}
+
+std::string params_help(const StageProgram& program) {
+  std::string s = "\nParameters ([" + program.name + "] in the pipeline file, or --set " + program.name + ".KEY=VALUE):\n";
+  for (const auto& spec : program.params)
+    s += "  " + spec.key + " = " + param_text(spec.default_value) + "    " + spec.help + "; " + spec.range_text() + "\n";
+  return s;
+}
+
+}  // namespace
+
+int stage_main(int argc, char** argv, const StageProgram& program) {
+  set_log_prefix("isolayer-" + program.name);
+  CLI::App app{program.summary, "isolayer-" + program.name};
+  std::vector<std::string> inputs;
+  std::string output, pipeline;
+  std::vector<std::string> overrides;
+  int threads = 0;
+  bool quiet = false, check_only = false;
+  std::string input_names;
+  for (const auto& n : program.input_names) input_names += (input_names.empty() ? "" : " ") + n;
+  app.add_option("inputs", inputs, input_names)->expected(static_cast<int>(program.input_names.size()));
+  app.add_option("-o,--output", output, "output file");
+  app.add_option("-c,--config", pipeline, "pipeline file (default: the built-in pipelines/default.toml)");
+  app.add_option("--set", overrides, "override a parameter: section.key=value (repeatable)");
+  app.add_option("--threads", threads, "worker threads (default: all cores); results do not depend on it");
+  app.add_flag("-q,--quiet", quiet, "no messages on stderr but errors");
+  app.add_flag("--check-params", check_only, "check the parameters, print them as JSON and exit");
+  app.footer(params_help(program));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "isolayer-" << program.name << ": " << e.what() << " (see --help)\n";
+    return kExitBadInput;
+  }
+  set_log_quiet(quiet);
+  try {
+    const PipelineConfig config = load_pipeline(pipeline, overrides);
+    StageContext ctx;
+    ctx.stage = program.name;
+    ctx.process = resolve_process_params(config);
+    ctx.params = resolve_params(config, program.name, program.params);
+    if (check_only) {
+      nlohmann::json j;
+      j["params_hash"] = params_hash(ctx.process, ctx.params);
+      j["params"] = params_json(ctx.params);
+      j["process"] = params_json(ctx.process);
+      std::cout << j.dump() << "\n";
+      return kExitOk;
+    }
+    if (inputs.size() != program.input_names.size() || output.empty())
+      throw InputError("usage: isolayer-" + program.name + " " + input_names + " -o OUTPUT (see --help)");
+    for (const auto& i : inputs) ctx.inputs.emplace_back(i);
+    ctx.output = output;
+    std::unique_ptr<tbb::global_control> limit;
+    if (threads > 0)
+      limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                    static_cast<std::size_t>(threads));
+    program.run(ctx);
+    return kExitOk;
+  } catch (const InputError& e) {
+    std::cerr << "isolayer-" << program.name << ": " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "isolayer-" << program.name << ": internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+}
+
+}  // namespace isolayer

@@ -1,0 +1,10 @@
+# The field stage: algorithm library, artefact I/O, thin main.
+add_library(isolayer_field STATIC field.cpp base_region.cpp mesh_preparation.cpp exact_geodesics.cpp)
+target_include_directories(isolayer_field PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(isolayer_field PUBLIC isolayer_common isolayer_meshio)
+
+add_library(isolayer_field_io STATIC field_io.cpp)
+target_link_libraries(isolayer_field_io PUBLIC isolayer_field PRIVATE nlohmann_json::nlohmann_json)
+
+add_executable(isolayer-field main.cpp)
+target_link_libraries(isolayer-field PRIVATE isolayer_field_io)

@@ -1,0 +1,109 @@
+#include "field.h"
+
+#include <cmath>
+
+#include "error.h"
+#include "mesh_io.h"
+
+namespace isolayer::field {
+
+FieldMethod field_method(const std::string& name) {
+  if (name == "heat") return FieldMethod::Heat;
+  if (name == "exact") return FieldMethod::Exact;
+  if (name == "height") return FieldMethod::Height;
+  throw std::invalid_argument("unknown field method " + name);
+}
+
+std::string field_method_name(FieldMethod m) {
+  switch (m) {
+    case FieldMethod::Heat: return "heat";
+    case FieldMethod::Exact: return "exact";
+    case FieldMethod::Height: return "height";
+  }
+  return "?";
+}
+
+std::vector<int> base_vertices(const BaseRegion& base) {
+  std::vector<int> v;
+  for (std::size_t i = 0; i < base.vertex_is_base.size(); ++i)
+    if (base.vertex_is_base[i]) v.push_back(static_cast<int>(i));
+  return v;
+}
+
+namespace {
+
+void check_build_volume(const TriangleMesh& m, const std::array<double, 3>& volume, const std::string& what) {
+  const Eigen::RowVector3d size = m.V.colwise().maxCoeff() - m.V.colwise().minCoeff();
+  for (int k = 0; k < 3; ++k)
+    if (size(k) > volume[static_cast<std::size_t>(k)]) {
+      char msg[256];
+      std::snprintf(msg, sizeof msg,
+                    ": the part is %.1f x %.1f x %.1f mm, larger than the build volume %.0f x %.0f x %.0f mm "
+                    "(field.build_volume_mm; field.scale sizes the part)",
+                    size(0), size(1), size(2), volume[0], volume[1], volume[2]);
+      throw InputError(what + msg);
+    }
+}
+
+// Moves the lowest point to z = 0 and records it in the transform.
+void drop_to_base_plane(TriangleMesh& m, Eigen::Matrix4d& transform) {
+  const double z_min = m.V.col(2).minCoeff();
+  m.V.col(2).array() -= z_min;
+  transform(2, 3) -= z_min;
+}
+
+// Puts base vertices exactly on z = 0: remeshing and float input leave them within
+// rounding of it, and δ*'s zero set must be exact.
+void snap_base(TriangleMesh& m, const BaseRegion& base) {
+  for (std::size_t i = 0; i < base.vertex_is_base.size(); ++i)
+    if (base.vertex_is_base[i]) m.V(static_cast<Eigen::Index>(i), 2) = 0.0;
+}
+
+}  // namespace
+
+FieldResult compute_field(const TriangleMesh& input, const FieldOptions& o, const std::string& what) {
+  FieldResult r;
+  r.transform = orientation_transform(o.rotate_deg, o.scale);
+  TriangleMesh m = transformed(input, r.transform);
+  if (o.rotate_deg != std::array<double, 3>{0, 0, 0} || o.scale != 1.0) r.notes.push_back("rotated and scaled");
+  if (o.cut_base_z) {
+    m = cut_below(m, *o.cut_base_z, what);
+    r.cut = true;
+    r.notes.push_back("cut at z = " + std::to_string(*o.cut_base_z) + " and capped");
+  }
+  drop_to_base_plane(m, r.transform);
+  check_build_volume(m, o.build_volume_mm, what);
+  (void)find_base(m, o.base, what);  // fail fast, before remeshing
+
+  if (o.remesh != RemeshMode::Never) {
+    const std::vector<bool> need = faces_needing_remesh(m, o.remesh_options);
+    const bool any = std::find(need.begin(), need.end(), true) != need.end();
+    if (o.remesh == RemeshMode::Always || any) {
+      m = remeshed(m, o.remesh_options, o.remesh == RemeshMode::Always, r.remesh);
+      r.notes.push_back("remeshed " + std::to_string(r.remesh.faces_remeshed) + " faces (" +
+                        std::to_string(r.remesh.faces_needing) + " too long or thin) to edge " +
+                        std::to_string(o.remesh_options.target_edge) + " mm: " + std::to_string(r.remesh.faces_before) +
+                        " -> " + std::to_string(r.remesh.faces_after) + " faces");
+    }
+  }
+  if (r.remesh.faces_remeshed > 0 || r.cut) check_solid(m, what + " (after cutting and remeshing)");
+  if (r.remesh.faces_remeshed == 0) r.remesh.faces_before = r.remesh.faces_after = static_cast<std::size_t>(m.F.rows());
+
+  r.base = find_base(m, o.base, what);
+  snap_base(m, r.base);
+  const std::vector<int> sources = base_vertices(r.base);
+  r.method = o.method;
+  switch (o.method) {
+    case FieldMethod::Heat: r.delta = heat_geodesics(m, sources, o.heat); break;
+    case FieldMethod::Exact: r.delta = exact_geodesics(m, sources); break;
+    case FieldMethod::Height: r.delta = m.V.col(2); break;
+  }
+  for (int v : sources) r.delta(v) = 0.0;
+  if (!r.delta.allFinite()) throw std::runtime_error("the geodesic field has non-finite values");
+  r.delta_max = r.delta.maxCoeff();
+  r.normals = vertex_normals(m);
+  r.mesh = std::move(m);
+  return r;
+}
+
+}  // namespace isolayer::field

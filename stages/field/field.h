@@ -1,0 +1,51 @@
+#pragma once
+// The field stage's algorithm (Section 2.1): from a validated solid to the geodesic field δ*
+// on its surface, the base S0 and the base contour l0. Pure: no files, no command line.
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "base_region.h"
+#include "geodesic_field.h"
+#include "heat_geodesics.h"
+#include "mesh.h"
+#include "mesh_preparation.h"
+
+namespace isolayer::field {
+
+enum class RemeshMode { Auto, Always, Never };
+
+struct FieldOptions {
+  std::array<double, 3> rotate_deg{0, 0, 0};
+  double scale = 1.0;
+  std::optional<double> cut_base_z;  // in the rotated and scaled frame, before the base moves to z = 0
+  std::array<double, 3> build_volume_mm{400, 400, 400};
+  BaseOptions base;
+  RemeshMode remesh = RemeshMode::Auto;
+  RemeshOptions remesh_options;
+  FieldMethod method = FieldMethod::Heat;
+  HeatGeodesicsOptions heat;
+};
+
+struct FieldResult {
+  TriangleMesh mesh;                 // as used: part frame, base on z = 0
+  Eigen::Matrix4d transform;         // input coordinates -> part frame
+  BaseRegion base;
+  FieldMethod method = FieldMethod::Heat;
+  Eigen::VectorXd delta;             // δ* per vertex, mm
+  double delta_max = 0;
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> normals;  // unit vertex normals
+  RemeshReport remesh;
+  bool cut = false;
+  std::vector<std::string> notes;    // what was done to the mesh, one line each
+};
+
+// `what` names the input in error messages (the file name).
+FieldResult compute_field(const TriangleMesh& input, const FieldOptions& options, const std::string& what);
+
+// The vertices of S0 (sources of δ*), in increasing order.
+std::vector<int> base_vertices(const BaseRegion& base);
+
+}  // namespace isolayer::field

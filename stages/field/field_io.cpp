@@ -1,0 +1,83 @@
+#include "field_io.h"
+
+#include <nlohmann/json.hpp>
+
+#include "mesh_geometry.h"
+
+namespace isolayer::field {
+namespace {
+
+std::vector<std::int64_t> flags(const std::vector<bool>& b) { return {b.begin(), b.end()}; }
+std::vector<bool> from_flags(const h5::Array<std::int64_t>& a) {
+  std::vector<bool> b(a.data.size());
+  for (std::size_t i = 0; i < b.size(); ++i) b[i] = a.data[i] != 0;
+  return b;
+}
+
+// This stage's part of report.json.
+nlohmann::json field_report(const FieldResult& f, const std::string& input_name) {
+  nlohmann::json j;
+  j["model"] = {{"file", input_name},
+                {"faces", f.mesh.F.rows()},
+                {"vertices", f.mesh.V.rows()},
+                {"genus", genus(f.mesh)},
+                {"volume_mm3", enclosed_volume(f.mesh)},
+                {"height_mm", f.mesh.V.col(2).maxCoeff()}};
+  j["field"] = {{"method", field_method_name(f.method)},
+                {"delta_max_mm", f.delta_max},
+                {"base_area_mm2", f.base.area},
+                {"base_loops", f.base.l0.count()},
+                {"remeshed_faces", f.remesh.faces_remeshed},
+                {"mesh_notes", f.notes}};
+  return j;
+}
+
+}  // namespace
+
+void write_field(const std::filesystem::path& path, const FieldResult& f, const std::string& input_name,
+                 const h5::Provenance& provenance) {
+  h5::Writer w(path, "field");
+  w.write_matrix("mesh/vertices", f.mesh.V, "vertex positions of the part as used (part frame, base on z = 0)", "mm");
+  w.write_matrix("mesh/faces", f.mesh.F, "triangles as zero-based vertex indices, counter-clockwise from outside");
+  w.write_matrix("mesh/vertex_normals", f.normals, "unit outward vertex normals (angle-weighted)");
+  w.write_matrix("mesh/transform", f.transform, "4x4 affine map from the input file's coordinates to the part frame");
+  w.write("base/face_is_base", flags(f.base.face_is_base), "1 for faces of the planar base S0, else 0");
+  w.write("base/vertex_is_base", flags(f.base.vertex_is_base), "1 for vertices of S0 (where δ* = 0), else 0");
+  w.write_csr("l0", f.base.l0.data, 1, f.base.l0.offsets,
+              "base contour l0: vertex indices of each closed boundary loop of S0, counter-clockwise seen from below");
+  w.write("field/delta", std::vector<double>(f.delta.data(), f.delta.data() + f.delta.size()),
+          "δ*: geodesic distance along the surface to the base contour l0 (Eq. 2), 0 on S0", "mm");
+  w.attribute("", "input", input_name);
+  w.attribute("", "method", field_method_name(f.method));
+  w.attribute("", "delta_max_mm", f.delta_max);
+  w.attribute("", "base_area_mm2", f.base.area);
+  w.attribute("", "remeshed_faces", static_cast<std::int64_t>(f.remesh.faces_remeshed));
+  w.attribute("", "faces_before_remesh", static_cast<std::int64_t>(f.remesh.faces_before));
+  std::string notes;
+  for (const auto& n : f.notes) notes += (notes.empty() ? "" : "; ") + n;
+  w.attribute("", "mesh_notes", notes.empty() ? std::string("none") : notes);
+  w.attribute("", "report", field_report(f, input_name).dump());
+  w.commit(provenance);
+}
+
+FieldResult read_field(const std::filesystem::path& path) {
+  h5::Reader r(path);
+  r.validate("field");
+  FieldResult f;
+  f.mesh.V = r.read_matrix<double>("mesh/vertices");
+  f.mesh.F = r.read_matrix<int>("mesh/faces");
+  f.normals = r.read_matrix<double>("mesh/vertex_normals");
+  f.transform = r.read_matrix<double>("mesh/transform");
+  f.base.face_is_base = from_flags(r.read_ints("base/face_is_base"));
+  f.base.vertex_is_base = from_flags(r.read_ints("base/vertex_is_base"));
+  f.base.l0.data = r.read_ints("l0/data").data;
+  f.base.l0.offsets = r.read_ints("l0/offsets").data;
+  const auto delta = r.read_doubles("field/delta");
+  f.delta = Eigen::Map<const Eigen::VectorXd>(delta.data.data(), static_cast<Eigen::Index>(delta.data.size()));
+  f.delta_max = r.number_attribute("", "delta_max_mm").value_or(f.delta.size() ? f.delta.maxCoeff() : 0.0);
+  f.base.area = r.number_attribute("", "base_area_mm2").value_or(0.0);
+  f.method = field_method(r.string_attribute("", "method").value_or("heat"));
+  return f;
+}
+
+}  // namespace isolayer::field

@@ -1,0 +1,17 @@
+#pragma once
+// field.h5: what the field stage hands on (schemas/field.json).
+#include <filesystem>
+
+#include "field.h"
+#include "h5file.h"
+
+namespace isolayer::field {
+
+void write_field(const std::filesystem::path& path, const FieldResult& field, const std::string& input_name,
+                 const h5::Provenance& provenance);
+
+// Reads and validates field.h5 (schema and checksums). The remesh report and notes are not
+// read back; everything a later stage computes with is.
+FieldResult read_field(const std::filesystem::path& path);
+
+}  // namespace isolayer::field

@@ -1,0 +1,77 @@
+// isolayer-field MESH -o field.h5: validates the solid, prepares it and computes δ* (Eq. 2).
+#include "error.h"
+#include "field.h"
+#include "field_io.h"
+#include "log.h"
+#include "mesh_io.h"
+#include "stage_cli.h"
+
+using namespace isolayer;
+
+namespace {
+
+std::vector<ParamSpec> field_params() {
+  return {
+      choice_param("method", "heat", {"heat", "exact", "height"},
+                   "δ* by the heat method, by exact polyhedral geodesics (slow), or δ* = z (planar baseline)"),
+      number_param("heat_time_factor", 1.0, 0.0, 1000.0, "", "heat method diffusion time t = factor · h²", true),
+      list_param("rotate_deg", {0, 0, 0}, 3, "deg", "rotation of the input about x, then y, then z"),
+      number_param("scale", 1.0, 0.0, 1e6, "", "uniform scale of the input (after rotation)", true),
+      optional_number_param("cut_base_z", -1e9, 1e9, "mm",
+                            "clip the part below this z (after rotation and scale) and cap it to make a flat base"),
+      number_param("base_angle_deg", 1.0, 0.0, 45.0, "deg", "a base face's normal lies within this of -Z"),
+      list_param("build_volume_mm", {400, 400, 400}, 3, "mm", "largest part the machine builds (x, y, z)"),
+      choice_param("remesh", "auto", {"auto", "always", "never"},
+                   "isotropic remeshing where faces are too long or thin (auto), everywhere, or not at all"),
+      optional_number_param("remesh_edge_mm", 0.0, 100.0, "mm", "target edge length (default: process.step_over_mm)"),
+      number_param("remesh_max_aspect", 8.0, 1.0, 1e6, "", "longest edge / shortest height above which a face is remeshed"),
+      integer_param("remesh_iterations", 3, 1, 50, "isotropic remeshing iterations"),
+  };
+}
+
+field::FieldOptions options_from(const StageContext& ctx) {
+  const Params& p = ctx.params;
+  field::FieldOptions o;
+  const auto& rot = p.list("rotate_deg");
+  o.rotate_deg = {rot[0], rot[1], rot[2]};
+  o.scale = p.number("scale");
+  o.cut_base_z = p.optional_number("cut_base_z");
+  const auto& vol = p.list("build_volume_mm");
+  for (double v : vol)
+    if (!(v > 0)) throw InputError("field.build_volume_mm: every size must be positive");
+  o.build_volume_mm = {vol[0], vol[1], vol[2]};
+  o.base.max_angle_deg = p.number("base_angle_deg");
+  const std::string& remesh = p.choice("remesh");
+  o.remesh = remesh == "auto" ? field::RemeshMode::Auto
+             : remesh == "always" ? field::RemeshMode::Always
+                                  : field::RemeshMode::Never;
+  const auto edge = p.optional_number("remesh_edge_mm");
+  if (edge && !(*edge > 0)) throw InputError("field.remesh_edge_mm must be positive (or \"none\")");
+  o.remesh_options.target_edge = edge.value_or(ctx.process.number("step_over_mm"));
+  o.remesh_options.max_aspect = p.number("remesh_max_aspect");
+  o.remesh_options.iterations = static_cast<int>(p.integer("remesh_iterations"));
+  o.method = field::field_method(p.choice("method"));
+  o.heat.time_factor = p.number("heat_time_factor");
+  return o;
+}
+
+void run(const StageContext& ctx) {
+  const field::FieldOptions options = options_from(ctx);
+  const std::string input = ctx.inputs.at(0).string();
+  const LoadedMesh loaded = read_solid(ctx.inputs.at(0));
+  field::FieldResult result = field::compute_field(loaded.mesh, options, input);
+  result.notes.insert(result.notes.begin(), loaded.report.notes.begin(), loaded.report.notes.end());
+  for (const auto& n : result.notes) log_line(n);
+  log_line(std::to_string(result.mesh.F.rows()) + " faces, base " + std::to_string(result.base.face_count) +
+           " faces in " + std::to_string(result.base.l0.count()) + " loops, δ*max " + std::to_string(result.delta_max) +
+           " mm (" + field::field_method_name(result.method) + ")");
+  field::write_field(ctx.output, result, ctx.inputs.at(0).filename().string(), ctx.provenance());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return stage_main(argc, argv,
+                    {"field", "Validate a solid, find its base S0 and l0, compute the geodesic field δ* (Eq. 2)",
+                     {"MESH"}, field_params(), run});
+}

@@ -1,0 +1,98 @@
+#include "mesh_preparation.h"
+
+#include <CGAL/Polygon_mesh_processing/clip.h>
+#include <CGAL/Polygon_mesh_processing/detect_features.h>
+#include <CGAL/Polygon_mesh_processing/remesh.h>
+
+#include <Eigen/Geometry>
+#include <numbers>
+
+#include "cgal_surface.h"
+#include "error.h"
+
+namespace isolayer::field {
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+using cgal::Surface;
+
+Eigen::Matrix4d orientation_transform(const std::array<double, 3>& rotate_deg, double scale) {
+  const double k = std::numbers::pi / 180.0;
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(rotate_deg[2] * k, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(rotate_deg[1] * k, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(rotate_deg[0] * k, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = scale * R;
+  return T;
+}
+
+TriangleMesh transformed(const TriangleMesh& mesh, const Eigen::Matrix4d& T) {
+  TriangleMesh out = mesh;
+  const Eigen::Matrix3d A = T.topLeftCorner<3, 3>();
+  const Eigen::Vector3d b = T.topRightCorner<3, 1>();
+  for (Eigen::Index i = 0; i < out.V.rows(); ++i) out.V.row(i) = (A * mesh.V.row(i).transpose() + b).transpose();
+  if (A.determinant() < 0) out.F.col(1).swap(out.F.col(2));  // a mirror keeps normals outward
+  return out;
+}
+
+TriangleMesh cut_below(const TriangleMesh& mesh, double cut_z, const std::string& what) {
+  const double lo = mesh.V.col(2).minCoeff(), hi = mesh.V.col(2).maxCoeff();
+  if (!(cut_z > lo && cut_z < hi))
+    throw InputError(what + ": field.cut_base_z = " + std::to_string(cut_z) + " does not cut the part (its z range is [" +
+                     std::to_string(lo) + ", " + std::to_string(hi) + "] after rotation and scale)");
+  Surface s = cgal::to_surface(mesh);
+  // clip keeps the side the plane's normal points away from: normal -Z keeps z > cut_z.
+  const cgal::Kernel::Plane_3 plane(0, 0, -1, cut_z);
+  if (!PMP::clip(s, plane, CGAL::parameters::clip_volume(true)))
+    throw InputError(what + ": cutting at z = " + std::to_string(cut_z) + " failed (the mesh is not a closed volume there)");
+  return cgal::to_triangle_mesh(s);
+}
+
+std::vector<bool> faces_needing_remesh(const TriangleMesh& m, const RemeshOptions& o) {
+  std::vector<bool> need(static_cast<std::size_t>(m.F.rows()), false);
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    const double area2 = (b - a).cross(c - a).norm();
+    const double shortest_height = longest > 0 ? area2 / longest : 0;
+    need[static_cast<std::size_t>(f)] =
+        longest > 2 * o.target_edge || !(shortest_height > 0) || longest / shortest_height > o.max_aspect;
+  }
+  return need;
+}
+
+TriangleMesh remeshed(const TriangleMesh& mesh, const RemeshOptions& o, bool everywhere, RemeshReport& report) {
+  report.faces_before = static_cast<std::size_t>(mesh.F.rows());
+  std::vector<bool> need = faces_needing_remesh(mesh, o);
+  report.faces_needing = static_cast<std::size_t>(std::count(need.begin(), need.end(), true));
+  if (everywhere) need.assign(need.size(), true);
+  Surface s = cgal::to_surface(mesh);
+  // Grow the selection by one ring so the remeshed region blends into the untouched one.
+  std::vector<bool> region = need;
+  for (auto f : s.faces()) {
+    if (!need[f.idx()]) continue;
+    for (auto v : CGAL::vertices_around_face(s.halfedge(f), s))
+      for (auto g : CGAL::faces_around_target(s.halfedge(v), s))
+        if (g != Surface::null_face()) region[g.idx()] = true;
+  }
+  std::vector<Surface::Face_index> selected;
+  for (auto f : s.faces())
+    if (region[f.idx()]) selected.push_back(f);
+  report.faces_remeshed = selected.size();
+  if (selected.empty()) {
+    report.faces_after = report.faces_before;
+    return mesh;
+  }
+  auto sharp = s.add_property_map<Surface::Edge_index, bool>("e:sharp", false).first;
+  PMP::detect_sharp_edges(s, o.sharp_angle_deg, sharp);
+  PMP::isotropic_remeshing(selected, o.target_edge, s,
+                           CGAL::parameters::number_of_iterations(static_cast<unsigned>(o.iterations))
+                               .edge_is_constrained_map(sharp)
+                               .protect_constraints(false)
+                               .relax_constraints(false));
+  TriangleMesh out = cgal::to_triangle_mesh(s);
+  report.faces_after = static_cast<std::size_t>(out.F.rows());
+  return out;
+}
+
+}  // namespace isolayer::field

@@ -1,0 +1,22 @@
+#pragma once
+// report.json (DESIGN.md, "report.json"): every stage writes the figures it knows as a JSON
+// fragment in its artefact's `report` attribute; the runner merges the fragments of all
+// stages, adds the parameters in force and the timings. Adding a stage adds its keys
+// without a change here.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace isolayer::run {
+
+// Merges `fragment` into `report`, objects key by key, other values replaced.
+void merge_report(nlohmann::json& report, const nlohmann::json& fragment);
+
+// The fragment an artefact carries (empty when it has none).
+nlohmann::json report_fragment(const std::filesystem::path& artefact);
+
+// Writes the report atomically (temporary file, then rename).
+void write_report(const std::filesystem::path& path, const nlohmann::json& report);
+
+}  // namespace isolayer::run

@@ -1,0 +1,194 @@
+#include "runner.h"
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "child_process.h"
+#include "error.h"
+#include "h5file.h"
+#include "log.h"
+#include "params.h"
+#include "process_params.h"
+#include "provenance.h"
+#include "report.h"
+#include "version.h"
+
+namespace isolayer::run {
+namespace {
+
+struct PlannedStage {
+  StageEntry entry;
+  std::filesystem::path executable;
+  std::filesystem::path output;
+  std::vector<std::filesystem::path> inputs;
+  std::string params_hash;
+  nlohmann::json params;   // this stage's section, resolved
+  nlohmann::json process;  // [process], resolved
+};
+
+std::vector<std::string> common_args(const RunOptions& o) {
+  std::vector<std::string> a;
+  if (!o.pipeline.empty()) a.insert(a.end(), {"-c", o.pipeline.string()});
+  for (const auto& s : o.overrides) a.insert(a.end(), {"--set", s});
+  return a;
+}
+
+// Every section of the pipeline file must belong to a stage or be [process].
+void check_sections(const PipelineConfig& config) {
+  std::set<std::string> known = {kProcessSection};
+  for (const auto& s : config.stages) known.insert(s.name);
+  for (const auto& [section, _] : config.sections)
+    if (!known.count(section))
+      throw InputError(config.source + ": unknown section [" + section + "] (not a stage of pipeline.stages, nor [process])");
+}
+
+// Asks each stage to check its parameters before anything runs.
+std::vector<PlannedStage> plan(const RunOptions& o, const PipelineConfig& config) {
+  std::vector<PlannedStage> planned;
+  const auto bin = executable_dir();
+  for (const auto& entry : config.stages) {
+    PlannedStage p;
+    p.entry = entry;
+    p.executable = bin / ("isolayer-" + entry.name);
+    if (!std::filesystem::exists(p.executable))
+      throw InputError(config.source + ": stage '" + entry.name + "' has no executable " + p.executable.string());
+    p.output = o.out_dir / (entry.name + ".h5");
+    for (const auto& in : entry.inputs) p.inputs.push_back(in == "mesh" ? o.mesh : o.out_dir / (in + ".h5"));
+    std::vector<std::string> args = common_args(o);
+    args.push_back("--check-params");
+    const ChildResult r = run_child(p.executable, args, true);
+    if (r.exit_status == kExitBadInput) throw InputError("");  // the stage has printed the reason
+    if (r.exit_status != 0)
+      throw std::runtime_error("isolayer-" + entry.name + " --check-params failed with status " +
+                               std::to_string(r.exit_status));
+    const auto j = nlohmann::json::parse(r.out);
+    p.params_hash = j.at("params_hash").get<std::string>();
+    p.params = j.at("params");
+    p.process = j.at("process");
+    planned.push_back(std::move(p));
+  }
+  return planned;
+}
+
+// Removes the temporary files a killed stage may have left.
+void remove_stale_temporaries(const std::filesystem::path& dir) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.find(".tmp-") != std::string::npos || name.ends_with(".tmp")) std::filesystem::remove(e.path(), ec);
+  }
+}
+
+std::string seconds_text(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f s", s);
+  return buf;
+}
+
+}  // namespace
+
+std::optional<std::string> stale_reason(const std::filesystem::path& output, const std::string& stage,
+                                        const std::string& params_hash, const std::vector<std::filesystem::path>& inputs) {
+  std::error_code ec;
+  if (!std::filesystem::exists(output, ec)) return "no output yet";
+  try {
+    const h5::Reader r(output);
+    r.validate(stage);
+    const h5::Provenance p = r.provenance();
+    if (p.stage != stage) return "made by stage " + p.stage;
+    if (r.string_attribute("", h5::kAttrToolVersion).value_or("") != kToolVersion) return "made by another version";
+    if (p.params_hash != params_hash) return "parameters changed";
+    if (p.inputs_hash != inputs_hash(inputs)) return "inputs changed";
+  } catch (const InputError& e) {
+    return std::string("invalid (") + e.what() + ")";
+  }
+  return std::nullopt;
+}
+
+int run_pipeline(const RunOptions& o) {
+  set_log_prefix("isolayer");
+  set_log_quiet(o.quiet);
+  const auto start = std::chrono::steady_clock::now();
+  bool created_dir = false;
+  try {
+    const PipelineConfig config = load_pipeline(o.pipeline, o.overrides);
+    check_sections(config);
+    (void)resolve_process_params(config);
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(o.mesh, ec))
+      throw InputError(o.mesh.string() + (std::filesystem::exists(o.mesh, ec) ? ": is not a regular file" : ": no such file"));
+    const std::vector<PlannedStage> stages = plan(o, config);
+    const auto known = [&](const std::optional<std::string>& name, const char* flag) {
+      if (!name) return;
+      for (const auto& s : stages)
+        if (s.entry.name == *name) return;
+      throw InputError(std::string(flag) + " " + *name + ": not a stage of " + config.source);
+    };
+    known(o.from, "--from");
+    known(o.only, "--only");
+
+    if (!std::filesystem::exists(o.out_dir, ec)) {
+      std::filesystem::create_directories(o.out_dir);
+      created_dir = true;
+    }
+    remove_stale_temporaries(o.out_dir);
+
+    nlohmann::json report = nlohmann::json::object();
+    nlohmann::json timing = nlohmann::json::object();
+    bool forcing = o.force && !o.from;
+    for (const auto& s : stages) {
+      const std::string& name = s.entry.name;
+      if (o.from && *o.from == name) forcing = true;
+      if (o.only && *o.only != name) {
+        if (std::filesystem::exists(s.output, ec)) merge_report(report, report_fragment(s.output));
+        continue;
+      }
+      const auto reason = stale_reason(s.output, name, s.params_hash, s.inputs);
+      if (!reason && !forcing) {
+        log_line(name + ": up to date");
+      } else {
+        log_line(name + ": running (" + (reason ? *reason : std::string("forced")) + ")");
+        std::vector<std::string> args;
+        for (const auto& in : s.inputs) args.push_back(in.string());
+        args.insert(args.end(), {"-o", s.output.string()});
+        const auto more = common_args(o);
+        args.insert(args.end(), more.begin(), more.end());
+        if (o.threads > 0) args.insert(args.end(), {"--threads", std::to_string(o.threads)});
+        if (o.quiet) args.push_back("--quiet");
+        const auto t0 = std::chrono::steady_clock::now();
+        const ChildResult r = run_child(s.executable, args, false);
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (r.exit_status != 0) {
+          std::cerr << "isolayer: stage " << name << " failed (exit status " << r.exit_status << ")\n";
+          if (created_dir) std::filesystem::remove(o.out_dir, ec);  // only if still empty
+          return r.exit_status == kExitBadInput ? kExitBadInput : kExitInternal;
+        }
+        timing[name] = seconds;
+        log_line(name + ": " + seconds_text(seconds));
+      }
+      merge_report(report, report_fragment(s.output));
+      report["params"][name] = s.params;
+    }
+    if (!stages.empty()) report["params"]["process"] = stages.front().process;
+    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    timing["total"] = total;
+    report["timing_s"] = timing;
+    report["tool_version"] = kToolVersion;
+    write_report(o.out_dir / "report.json", report);
+    log_line("done in " + seconds_text(total) + ": " + (o.out_dir / "report.json").string());
+    return kExitOk;
+  } catch (const InputError& e) {
+    if (*e.what()) std::cerr << "isolayer: " << e.what() << "\n";
+    std::error_code ec;
+    if (created_dir) std::filesystem::remove(o.out_dir, ec);
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "isolayer: internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+}
+
+}  // namespace isolayer::run

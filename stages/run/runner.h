@@ -1,0 +1,32 @@
+#pragma once
+// `isolayer run`: the pipeline runner. Reads the pipeline file, checks every stage's
+// parameters first, then runs each stage's executable in turn, skipping stages whose output
+// exists, validates and was made from the same inputs, parameters and tool version
+// (makefile-style resume). Stops at the first failure, which the stage itself reports.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace isolayer::run {
+
+struct RunOptions {
+  std::filesystem::path mesh;
+  std::filesystem::path out_dir;
+  std::filesystem::path pipeline;  // empty: the built-in default
+  std::vector<std::string> overrides;
+  std::optional<std::string> from;  // re-run this stage and all after it
+  std::optional<std::string> only;  // run this stage alone (its inputs must exist)
+  bool force = false;               // re-run every stage selected
+  int threads = 0;
+  bool quiet = false;
+};
+
+// Why an existing output cannot be reused, or nullopt when it is up to date.
+std::optional<std::string> stale_reason(const std::filesystem::path& output, const std::string& stage,
+                                        const std::string& params_hash, const std::vector<std::filesystem::path>& inputs);
+
+// Returns the exit status for the command line.
+int run_pipeline(const RunOptions& options);
+
+}  // namespace isolayer::run
