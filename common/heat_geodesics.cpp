@@ -29,6 +29,33 @@ void restrict(const Eigen::SparseMatrix<double>& A, const std::vector<int>& free
   A_ff.setFromTriplets(t.begin(), t.end());
 }
 
+// The integrated divergence per vertex of X = sign · ∇f / |∇f| (one unit vector per face).
+Eigen::VectorXd normalized_gradient_divergence(const TriangleMesh& m, const Eigen::VectorXd& f, double sign) {
+  Eigen::VectorXd div = Eigen::VectorXd::Zero(m.V.rows());
+  for (Eigen::Index face = 0; face < m.F.rows(); ++face) {
+    const int idx[3] = {m.F(face, 0), m.F(face, 1), m.F(face, 2)};
+    const Eigen::Vector3d p[3] = {m.V.row(idx[0]), m.V.row(idx[1]), m.V.row(idx[2])};
+    const Eigen::Vector3d nrm = (p[1] - p[0]).cross(p[2] - p[0]);
+    const double area2 = nrm.norm();
+    if (area2 <= 0) continue;
+    const Eigen::Vector3d N = nrm / area2;
+    Eigen::Vector3d grad = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) grad += f(idx[k]) * N.cross(p[(k + 2) % 3] - p[(k + 1) % 3]);
+    const double g = grad.norm();
+    if (g <= 0) continue;
+    const Eigen::Vector3d X = sign * grad / g;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d e1 = p[(k + 1) % 3] - p[k], e2 = p[(k + 2) % 3] - p[k];
+      // cot of the angles opposite e1 (at corner k+2) and e2 (at corner k+1)
+      const Eigen::Vector3d a1 = p[k] - p[(k + 2) % 3], b1 = p[(k + 1) % 3] - p[(k + 2) % 3];
+      const Eigen::Vector3d a2 = p[k] - p[(k + 1) % 3], b2 = p[(k + 2) % 3] - p[(k + 1) % 3];
+      const double cot1 = a1.dot(b1) / a1.cross(b1).norm(), cot2 = a2.dot(b2) / a2.cross(b2).norm();
+      div(idx[k]) += 0.5 * (cot1 * e1.dot(X) + cot2 * e2.dot(X));
+    }
+  }
+  return div;
+}
+
 }  // namespace
 
 Eigen::VectorXd heat_geodesics(const TriangleMesh& m, const std::vector<int>& sources,
@@ -65,40 +92,23 @@ Eigen::VectorXd heat_geodesics(const TriangleMesh& m, const std::vector<int>& so
   for (Eigen::Index i = 0; i < n; ++i)
     if (free_index[static_cast<std::size_t>(i)] >= 0) u(i) = u_free(free_index[static_cast<std::size_t>(i)]);
 
-  // X = -∇u / |∇u| per face, then its integrated divergence per vertex.
-  Eigen::VectorXd div = Eigen::VectorXd::Zero(n);
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
-    const int idx[3] = {m.F(f, 0), m.F(f, 1), m.F(f, 2)};
-    const Eigen::Vector3d p[3] = {m.V.row(idx[0]), m.V.row(idx[1]), m.V.row(idx[2])};
-    const Eigen::Vector3d nrm = (p[1] - p[0]).cross(p[2] - p[0]);
-    const double area2 = nrm.norm();
-    if (area2 <= 0) continue;
-    const Eigen::Vector3d N = nrm / area2;
-    Eigen::Vector3d grad = Eigen::Vector3d::Zero();
-    for (int k = 0; k < 3; ++k) grad += u(idx[k]) * N.cross(p[(k + 2) % 3] - p[(k + 1) % 3]);
-    grad /= area2;
-    const double g = grad.norm();
-    if (g <= 0) continue;
-    const Eigen::Vector3d X = -grad / g;
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3d e1 = p[(k + 1) % 3] - p[k], e2 = p[(k + 2) % 3] - p[k];
-      // cot of the angles opposite e1 (at corner k+2) and e2 (at corner k+1)
-      const Eigen::Vector3d a1 = p[k] - p[(k + 2) % 3], b1 = p[(k + 1) % 3] - p[(k + 2) % 3];
-      const Eigen::Vector3d a2 = p[k] - p[(k + 1) % 3], b2 = p[(k + 2) % 3] - p[(k + 1) % 3];
-      const double cot1 = a1.dot(b1) / a1.cross(b1).norm(), cot2 = a2.dot(b2) / a2.cross(b2).norm();
-      div(idx[k]) += 0.5 * (cot1 * e1.dot(X) + cot2 * e2.dot(X));
-    }
-  }
-
+  Eigen::VectorXd div = normalized_gradient_divergence(m, u, -1.0);
   // Poisson: K φ = -div with φ = 0 on the sources (the constant fixed by the whole set).
   solver.factorize(poisson_ff);
   if (solver.info() != Eigen::Success) throw std::runtime_error("heat_geodesics: Poisson factorisation failed");
   Eigen::VectorXd rhs(free_count);
-  for (Eigen::Index i = 0; i < n; ++i)
-    if (free_index[static_cast<std::size_t>(i)] >= 0) rhs(free_index[static_cast<std::size_t>(i)]) = -div(i);
-  const Eigen::VectorXd phi_free = solver.solve(rhs);
-  for (Eigen::Index i = 0; i < n; ++i)
-    if (free_index[static_cast<std::size_t>(i)] >= 0) phi(i) = phi_free(free_index[static_cast<std::size_t>(i)]);
+  const auto solve_poisson = [&](const Eigen::VectorXd& divergence) {
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (free_index[static_cast<std::size_t>(i)] >= 0) rhs(free_index[static_cast<std::size_t>(i)]) = -divergence(i);
+    const Eigen::VectorXd phi_free = solver.solve(rhs);
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (free_index[static_cast<std::size_t>(i)] >= 0) phi(i) = phi_free(free_index[static_cast<std::size_t>(i)]);
+  };
+  solve_poisson(div);
+  // Refinement: the Poisson fit of a unit field whose direction is noisy (irregular
+  // triangles) shortens it, so δ* comes out a few per cent short. Normalising ∇φ and
+  // integrating again removes most of that bias; each pass reuses the factorisation.
+  for (int k = 0; k < options.refinements; ++k) solve_poisson(normalized_gradient_divergence(m, phi, 1.0));
   return phi;
 }
 

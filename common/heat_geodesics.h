@@ -17,6 +17,9 @@ namespace isolayer {
 struct HeatGeodesicsOptions {
   // Diffusion time t = time_factor · h², h the mean edge length (the paper's m = 1).
   double time_factor = 1.0;
+  // Passes that integrate the normalised gradient of the previous answer again, removing
+  // the Poisson fit's shortening bias on irregular meshes (0: the plain heat method).
+  int refinements = 2;
 };
 
 // Distance from every vertex to the nearest source vertex along the surface; exactly 0 on

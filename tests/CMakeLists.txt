@@ -1,1 +1,26 @@
+# Tests: GoogleTest through CTest. Tests may read ../shared/models; they fail (not skip)
+# when it is missing, since the models are part of what is tested.
+include(GoogleTest)
 
+add_library(isolayer_test_support STATIC support/shapes.cpp support/cli.cpp)
+target_include_directories(isolayer_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(isolayer_test_support PUBLIC isolayer_common GTest::gtest)
+target_compile_definitions(isolayer_test_support PUBLIC
+  ISOLAYER_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  ISOLAYER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ISOLAYER_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models")
+
+# isolayer_test(NAME SOURCES... LIBS ...): one test executable, its cases registered with CTest.
+function(isolayer_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE isolayer_test_support GTest::gtest_main ${T_LIBS})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+isolayer_test(test_artefacts SOURCES test_h5file.cpp test_params.cpp)
+isolayer_test(test_geodesics SOURCES test_heat_geodesics.cpp LIBS isolayer_field isolayer_meshio)
+isolayer_test(test_field SOURCES test_field.cpp LIBS isolayer_field_io isolayer_meshio)
+isolayer_test(test_mesh_validation SOURCES test_mesh_validation.cpp LIBS isolayer_meshio)
+isolayer_test(test_runner SOURCES test_runner.cpp LIBS isolayer_field_io)

@@ -15,6 +15,8 @@ std::vector<ParamSpec> field_params() {
       choice_param("method", "heat", {"heat", "exact", "height"},
                    "δ* by the heat method, by exact polyhedral geodesics (slow), or δ* = z (planar baseline)"),
       number_param("heat_time_factor", 1.0, 0.0, 1000.0, "", "heat method diffusion time t = factor · h²", true),
+      integer_param("heat_refinements", 2, 0, 20,
+                    "passes re-integrating the normalised gradient (removes the heat method's short bias)"),
       list_param("rotate_deg", {0, 0, 0}, 3, "deg", "rotation of the input about x, then y, then z"),
       number_param("scale", 1.0, 0.0, 1e6, "", "uniform scale of the input (after rotation)", true),
       optional_number_param("cut_base_z", -1e9, 1e9, "mm",
@@ -52,6 +54,7 @@ field::FieldOptions options_from(const StageContext& ctx) {
   o.remesh_options.iterations = static_cast<int>(p.integer("remesh_iterations"));
   o.method = field::field_method(p.choice("method"));
   o.heat.time_factor = p.number("heat_time_factor");
+  o.heat.refinements = static_cast<int>(p.integer("heat_refinements"));
   return o;
 }
 

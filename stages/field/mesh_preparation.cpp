@@ -56,7 +56,7 @@ std::vector<bool> faces_needing_remesh(const TriangleMesh& m, const RemeshOption
     const double area2 = (b - a).cross(c - a).norm();
     const double shortest_height = longest > 0 ? area2 / longest : 0;
     need[static_cast<std::size_t>(f)] =
-        longest > 2 * o.target_edge || !(shortest_height > 0) || longest / shortest_height > o.max_aspect;
+        longest > o.max_edge_factor * o.target_edge || !(shortest_height > 0) || longest / shortest_height > o.max_aspect;
   }
   return need;
 }

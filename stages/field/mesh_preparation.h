@@ -21,6 +21,7 @@ TriangleMesh cut_below(const TriangleMesh& mesh, double cut_z, const std::string
 struct RemeshOptions {
   double target_edge = 1.0;  // mm
   double max_aspect = 8.0;   // a face whose longest edge / shortest height exceeds this is remeshed
+  double max_edge_factor = 4.0;  // and so is one with an edge longer than this × target_edge
   int iterations = 3;
   double sharp_angle_deg = 60.0;  // dihedral angles sharper than this are kept as creases
 };
@@ -31,7 +32,7 @@ struct RemeshReport {
   std::size_t faces_before = 0, faces_after = 0;
 };
 
-// Faces that fail the quality test: too long an edge (over 2 × target) or too thin.
+// Faces that fail the quality test: too long an edge or too thin.
 std::vector<bool> faces_needing_remesh(const TriangleMesh& mesh, const RemeshOptions& options);
 
 // Isotropic remeshing (CGAL) of the faces that need it and a one-ring margin around them,

@@ -1,0 +1,100 @@
+// The field stage: base detection, cut, transforms, field.h5 round trip, and the models.
+#include <gtest/gtest.h>
+
+#include "cli.h"
+#include "error.h"
+#include "field.h"
+#include "field_io.h"
+#include "h5file.h"
+#include "mesh_geometry.h"
+#include "mesh_io.h"
+#include "shapes.h"
+
+using namespace isolayer;
+
+TEST(FieldStage, BaseOfACylinderIsItsBottomDiskAndL0ItsRim) {
+  field::FieldOptions o;
+  o.remesh = field::RemeshMode::Never;
+  const auto f = field::compute_field(test::cylinder(10, 20, 64, 20), o, "cyl");
+  ASSERT_EQ(f.base.l0.count(), 1u);
+  EXPECT_EQ(f.base.l0.offsets[1], 64);  // the 64 rim vertices
+  for (auto v : f.base.l0.data) EXPECT_NEAR(std::hypot(f.mesh.V(v, 0), f.mesh.V(v, 1)), 10.0, 1e-9);
+  EXPECT_NEAR(f.base.area, 64 * 0.5 * 100 * std::sin(2 * M_PI / 64), 1e-6);
+}
+
+TEST(FieldStage, TubeBaseIsAnAnnulusWithTwoLoops) {
+  field::FieldOptions o;
+  o.remesh = field::RemeshMode::Never;
+  const auto f = field::compute_field(test::tube(5, 10, 20, 48, 20), o, "tube");
+  EXPECT_EQ(f.base.l0.count(), 2u);
+}
+
+TEST(FieldStage, NoFlatBaseNamesTheOptionAndCutMakesOne) {
+  // A box standing on an edge: rotated 45 degrees about x, no face is flat at the bottom.
+  field::FieldOptions o;
+  o.rotate_deg = {45, 0, 0};
+  try {
+    (void)field::compute_field(test::box(-10, -10, -10, 10, 10, 10), o, "tilted.stl");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("tilted.stl: no flat base"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("field.cut_base_z"), std::string::npos) << e.what();
+  }
+  o.cut_base_z = -10.0;
+  const auto f = field::compute_field(test::box(-10, -10, -10, 10, 10, 10), o, "tilted.stl");
+  EXPECT_TRUE(f.cut);
+  EXPECT_DOUBLE_EQ(f.mesh.V.col(2).minCoeff(), 0.0);
+  EXPECT_GT(f.base.area, 100.0);
+  EXPECT_GT(enclosed_volume(f.mesh), 0.0);
+}
+
+TEST(FieldStage, ScaleAndRotationAreAppliedAndRecorded) {
+  field::FieldOptions o;
+  o.scale = 2.0;
+  o.rotate_deg = {90, 0, 0};  // the box's y extent becomes its height
+  o.remesh = field::RemeshMode::Never;
+  const auto f = field::compute_field(test::box(0, 0, 0, 10, 20, 5), o, "box");
+  EXPECT_NEAR(f.mesh.V.col(2).maxCoeff(), 40.0, 1e-9);
+  EXPECT_NEAR(enclosed_volume(f.mesh), 1000.0 * 8, 1e-6);
+  EXPECT_NEAR(f.transform(0, 0), 2.0, 1e-12);
+}
+
+TEST(FieldStage, PartLargerThanTheBuildVolumeIsRefused) {
+  field::FieldOptions o;
+  o.build_volume_mm = {100, 100, 100};
+  EXPECT_THROW((void)field::compute_field(test::box(0, 0, 0, 10, 10, 150), o, "tall"), InputError);
+}
+
+TEST(FieldStage, ArtefactRoundTripsAndConformsToItsSchema) {
+  field::FieldOptions o;
+  const auto f = field::compute_field(test::cylinder(8, 12, 48, 12), o, "cyl");
+  const auto path = test::temp_dir("fieldio") / "field.h5";
+  field::write_field(path, f, "cyl.stl", {"field", "i", "p", ""});
+  EXPECT_NO_THROW(h5::Reader(path).validate("field"));
+  const auto g = field::read_field(path);
+  EXPECT_EQ(g.mesh.V, f.mesh.V);
+  EXPECT_EQ(g.mesh.F, f.mesh.F);
+  EXPECT_EQ(g.delta, f.delta);
+  EXPECT_EQ(g.base.l0.data, f.base.l0.data);
+  EXPECT_EQ(g.base.face_is_base, f.base.face_is_base);
+  EXPECT_EQ(g.delta_max, f.delta_max);
+}
+
+// Every model in ../shared/models gets a field: one body, a base, finite δ* >= 0.
+class FieldOnModels : public ::testing::TestWithParam<const char*> {};
+TEST_P(FieldOnModels, ComputesAValidField) {
+  const auto loaded = read_solid(test::model(GetParam()));
+  field::FieldOptions o;
+  const auto f = field::compute_field(loaded.mesh, o, GetParam());
+  EXPECT_GE(f.base.l0.count(), 1u);
+  EXPECT_TRUE(f.delta.allFinite());
+  EXPECT_GT(f.delta.minCoeff(), -1e-6);
+  EXPECT_GT(f.delta_max, f.mesh.V.col(2).maxCoeff() * 0.99) << "δ* runs along the surface: at least the height";
+}
+INSTANTIATE_TEST_SUITE_P(Models, FieldOnModels,
+                         ::testing::Values("bunny.obj", "kitten.obj", "ring.obj", "cow.obj", "mushroom.obj",
+                                           "y_branch.obj", "arch_ring.obj", "tilted_cylinder.obj", "overhang_t.obj"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           return n.substr(0, n.find('.'));
+                         });

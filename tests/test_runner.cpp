@@ -1,0 +1,133 @@
+// The runner: resume, staleness, parameter checks, kill-and-restart, corrupted artefacts.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "cli.h"
+#include "hash.h"
+
+extern char** environ;
+
+using namespace isolayer;
+
+namespace {
+
+const std::string kEpoch = "SOURCE_DATE_EPOCH=1700000000";
+
+test::Run run(const std::filesystem::path& out, std::vector<std::string> extra = {}) {
+  std::vector<std::string> args = {"run", test::model("mushroom.obj").string(), "-o", out.string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return test::run_program("isolayer", args, {kEpoch});
+}
+
+// Starts the runner, kills it with SIGKILL after `delay`, waits for it.
+void run_and_kill(const std::filesystem::path& out, std::chrono::milliseconds delay) {
+  const std::string bin = std::string(ISOLAYER_BIN_DIR) + "/isolayer";
+  std::vector<std::string> args = {bin, "run", test::model("mushroom.obj").string(), "-o", out.string(), "-q"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
+  pid_t pid;
+  ASSERT_EQ(posix_spawn(&pid, bin.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  std::this_thread::sleep_for(delay);
+  kill(pid, SIGKILL);
+  int status;
+  waitpid(pid, &status, 0);
+}
+
+}  // namespace
+
+TEST(Runner, RunsThenResumesWithoutRedoingWork) {
+  const auto out = test::temp_dir("runner") / "out";
+  const auto first = run(out);
+  ASSERT_EQ(first.status, 0) << first.err;
+  EXPECT_EQ(test::files_in(out), (std::vector<std::string>{"field.h5", "report.json"}));
+  const auto report = nlohmann::json::parse(test::read_text(out / "report.json"));
+  EXPECT_EQ(report["model"]["file"], "mushroom.obj");
+  EXPECT_EQ(report["model"]["genus"], 0);
+  EXPECT_GT(report["model"]["volume_mm3"].get<double>(), 0);
+  EXPECT_NEAR(report["model"]["height_mm"].get<double>(), 32.0, 0.01);
+  EXPECT_EQ(report["params"]["process"]["tau0_mm"], 0.5);
+  EXPECT_EQ(report["params"]["field"]["method"], "heat");
+  EXPECT_TRUE(report["timing_s"].contains("field"));
+  EXPECT_TRUE(report["timing_s"].contains("total"));
+  const auto before = hash_file(out / "field.h5");
+
+  const auto second = run(out);
+  ASSERT_EQ(second.status, 0) << second.err;
+  EXPECT_NE(second.err.find("field: up to date"), std::string::npos) << second.err;
+  EXPECT_EQ(hash_file(out / "field.h5"), before);
+
+  const auto changed = run(out, {"--set", "field.heat_time_factor=2"});
+  ASSERT_EQ(changed.status, 0) << changed.err;
+  EXPECT_NE(changed.err.find("field: running (parameters changed)"), std::string::npos) << changed.err;
+  EXPECT_NE(hash_file(out / "field.h5"), before);
+
+  const auto forced = run(out, {"--set", "field.heat_time_factor=2", "--force"});
+  EXPECT_NE(forced.err.find("field: running (forced)"), std::string::npos) << forced.err;
+  const auto from = run(out, {"--set", "field.heat_time_factor=2", "--from", "field"});
+  EXPECT_NE(from.err.find("field: running (forced)"), std::string::npos) << from.err;
+}
+
+TEST(Runner, ACorruptedArtefactIsRebuiltNotTrusted) {
+  const auto out = test::temp_dir("corrupt") / "out";
+  ASSERT_EQ(run(out).status, 0);
+  const auto good = hash_file(out / "field.h5");
+  std::string bytes = test::read_text(out / "field.h5");
+  bytes[bytes.size() / 2] ^= 0x5a;
+  test::write_text(out / "field.h5", bytes);
+  const auto again = run(out);
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_NE(again.err.find("field: running (invalid"), std::string::npos) << again.err;
+  EXPECT_EQ(hash_file(out / "field.h5"), good);
+}
+
+TEST(Runner, KilledAtAnyMomentThenRestartedGivesIdenticalOutput) {
+  const auto clean = test::temp_dir("clean") / "out";
+  ASSERT_EQ(run(clean).status, 0);
+  const auto expected = hash_file(clean / "field.h5");
+  for (int ms : {0, 5, 20, 50, 90, 150, 250, 400}) {
+    const auto out = test::temp_dir("killed") / "out";
+    run_and_kill(out, std::chrono::milliseconds(ms));
+    const auto resumed = run(out);
+    ASSERT_EQ(resumed.status, 0) << "killed after " << ms << " ms: " << resumed.err;
+    EXPECT_EQ(hash_file(out / "field.h5"), expected) << "killed after " << ms << " ms";
+    for (const auto& f : test::files_in(out)) EXPECT_EQ(f.find(".tmp"), std::string::npos) << f;
+  }
+}
+
+TEST(Runner, BadParametersAreRefusedBeforeAnythingRuns) {
+  const auto dir = test::temp_dir("badparams");
+  const auto out = dir / "out";
+  auto r = run(out, {"--set", "process.tau0_mm=-1"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("process.tau0_mm"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  r = run(out, {"--set", "field.no_such_key=1"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("unknown parameter 'field.no_such_key'"), std::string::npos) << r.err;
+  r = run(out, {"--set", "slicer.speed=1"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("unknown section [slicer]"), std::string::npos) << r.err;
+  r = run(out, {"--only", "nothing"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(Runner, BadMeshStopsWithTheStagesMessageAndLeavesNothing) {
+  const auto dir = test::temp_dir("badmesh");
+  test::write_text(dir / "open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\n");
+  const auto r = test::run_program("isolayer", {"run", (dir / "open.obj").string(), "-o", (dir / "out").string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("open.obj: not closed"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  const auto missing = test::run_program("isolayer", {"run", (dir / "none.stl").string(), "-o", (dir / "out").string()});
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("none.stl: no such file"), std::string::npos) << missing.err;
+}
