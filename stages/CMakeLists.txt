@@ -1,2 +1,3 @@
 add_subdirectory(field)
+add_subdirectory(contours)
 add_subdirectory(run)

@@ -1,0 +1,134 @@
+#include "contours_io.h"
+
+#include <nlohmann/json.hpp>
+
+namespace isolayer::contours {
+namespace {
+
+void append_rows(std::vector<double>& out, const Points3& p) {
+  for (Eigen::Index i = 0; i < p.rows(); ++i)
+    for (int k = 0; k < 3; ++k) out.push_back(p(i, k));
+}
+
+void append_frame(std::vector<double>& out, const PrincipalFrame& f) {
+  for (const Eigen::Vector3d* v : {&f.centroid, &f.d1, &f.d2, &f.dp})
+    for (int k = 0; k < 3; ++k) out.push_back((*v)(k));
+}
+
+PrincipalFrame frame_from(const std::vector<double>& d, std::size_t p) {
+  PrincipalFrame f;
+  Eigen::Vector3d* v[4] = {&f.centroid, &f.d1, &f.d2, &f.dp};
+  for (int j = 0; j < 4; ++j)
+    for (int k = 0; k < 3; ++k) (*v[j])(k) = d[12 * p + 3 * static_cast<std::size_t>(j) + static_cast<std::size_t>(k)];
+  return f;
+}
+
+nlohmann::json contours_report(const std::vector<Level>& levels, std::size_t loops, std::size_t patches) {
+  std::size_t widest = 0, point_loops = 0, holes = 0;
+  for (const auto& l : levels) {
+    widest = std::max(widest, l.patches.size());
+    point_loops += static_cast<std::size_t>(l.contour.point_loops);
+    for (const auto& p : l.patches) holes += p.loops.size() - 1;
+  }
+  nlohmann::json j;
+  j["contours"] = {{"levels", levels.size()},     {"loops", loops},
+                   {"patches", patches},          {"holes", holes},
+                   {"most_patches_in_a_level", widest}, {"point_loops", point_loops}};
+  return j;
+}
+
+}  // namespace
+
+void write_contours(const std::filesystem::path& path, const std::vector<Level>& levels, const h5::Provenance& prov) {
+  std::vector<double> delta, interval, thickness, points, normals, frames;
+  std::vector<std::int64_t> iterations, point_loops, point_offsets{0}, edges, loop_level, loop_patch, loop_hole;
+  std::vector<std::int64_t> patch_level, patch_loops, patch_offsets{0};
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    const Level& l = levels[k];
+    delta.push_back(l.delta);
+    interval.push_back(l.interval);
+    thickness.push_back(l.mean_thickness);
+    iterations.push_back(l.iterations);
+    point_loops.push_back(l.contour.point_loops);
+    // Loops are stored patch by patch, outer loop first, so that a patch's loops are a range.
+    for (const auto& patch : l.patches) {
+      const auto patch_id = static_cast<std::int64_t>(patch_level.size());
+      patch_level.push_back(static_cast<std::int64_t>(k));
+      append_frame(frames, patch.frame);
+      for (std::size_t j = 0; j < patch.loops.size(); ++j) {
+        const ContourLoop& loop = l.contour.loops[static_cast<std::size_t>(patch.loops[j])];
+        patch_loops.push_back(static_cast<std::int64_t>(loop_level.size()));
+        append_rows(points, loop.points);
+        append_rows(normals, loop.normals);
+        for (const auto& e : loop.edges) edges.insert(edges.end(), {e[0], e[1]});
+        point_offsets.push_back(static_cast<std::int64_t>(points.size() / 3));
+        loop_level.push_back(static_cast<std::int64_t>(k));
+        loop_patch.push_back(patch_id);
+        loop_hole.push_back(j > 0);
+      }
+      patch_offsets.push_back(static_cast<std::int64_t>(patch_loops.size()));
+    }
+  }
+  const std::uint64_t n_points = points.size() / 3;
+  h5::Writer w(path, "contours");
+  w.write("levels/delta", delta, "iso-level δ_k of each level, increasing", "mm");
+  w.write("levels/interval", interval, "Δδ from the level below (the base for the first)", "mm");
+  w.write("levels/mean_thickness", thickness, "τ̄ of Eq. 10 at the chosen interval", "mm");
+  w.write("levels/iterations", iterations, "Eq. 10 iterations the interval took (0: level given explicitly)");
+  w.write("levels/point_loops", point_loops, "loops of fewer than 3 distinct points (level at a local extremum), not kept");
+  w.write_csr("loops/points", points, 3, point_offsets, "contour points q_i on mesh edges (Eq. 5), loop by loop", "mm");
+  w.write("loops/normals", std::span<const double>(normals), {n_points, 3}, "unit surface normal at each contour point");
+  w.write("loops/edges", std::span<const std::int64_t>(edges), {n_points, 2},
+          "mesh edge (vertex below, vertex above the level) each point lies on");
+  w.write("loops/level", loop_level, "level index of each loop");
+  w.write("loops/patch", loop_patch, "patch index of each loop");
+  w.write("loops/is_hole", loop_hole, "1 for the loop of a hole in its patch, 0 for the outer loop");
+  w.write("patches/level", patch_level, "level index of each layer patch");
+  w.write_csr("patches/loops", patch_loops, 1, patch_offsets, "loop indices of each patch, the outer loop first");
+  w.write("patches/frame", std::span<const double>(frames), {patch_level.size(), 12},
+          "PCA frame of each patch's loops (Eq. 6): centroid (mm), d1, d2, d_p (unit; d_p towards growth)");
+  w.attribute("", "report", contours_report(levels, loop_level.size(), patch_level.size()).dump());
+  w.commit(prov);
+}
+
+std::vector<Level> read_contours(const std::filesystem::path& path) {
+  h5::Reader r(path);
+  r.validate("contours");
+  const auto delta = r.read_doubles("levels/delta").data;
+  const auto interval = r.read_doubles("levels/interval").data;
+  const auto thickness = r.read_doubles("levels/mean_thickness").data;
+  const auto iterations = r.read_ints("levels/iterations").data;
+  const auto points = r.read_matrix<double>("loops/points/data");
+  const auto normals = r.read_matrix<double>("loops/normals");
+  const auto offsets = r.read_ints("loops/points/offsets").data;
+  const auto patch_level = r.read_ints("patches/level").data;
+  const auto patch_loops = r.read_ints("patches/loops/data").data;
+  const auto patch_offsets = r.read_ints("patches/loops/offsets").data;
+  const auto frames = r.read_doubles("patches/frame").data;
+  std::vector<Level> levels(delta.size());
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    levels[k].delta = delta[k];
+    levels[k].contour.level = delta[k];
+    levels[k].interval = interval[k];
+    levels[k].mean_thickness = thickness[k];
+    levels[k].iterations = static_cast<int>(iterations[k]);
+  }
+  for (std::size_t p = 0; p + 1 < patch_offsets.size(); ++p) {
+    Level& l = levels.at(static_cast<std::size_t>(patch_level[p]));
+    LayerPatch patch;
+    patch.frame = frame_from(frames, p);
+    for (auto i = patch_offsets[p]; i < patch_offsets[p + 1]; ++i) {
+      const auto loop = static_cast<std::size_t>(patch_loops[static_cast<std::size_t>(i)]);
+      const auto begin = offsets[loop], count = offsets[loop + 1] - begin;
+      ContourLoop c;
+      c.points = points.middleRows(begin, count);
+      c.normals = normals.middleRows(begin, count);
+      patch.loops.push_back(static_cast<int>(l.contour.loops.size()));
+      l.contour.loops.push_back(std::move(c));
+    }
+    l.patches.push_back(std::move(patch));
+  }
+  return levels;
+}
+
+}  // namespace isolayer::contours
