@@ -17,9 +17,11 @@ namespace isolayer {
 struct HeatGeodesicsOptions {
   // Diffusion time t = time_factor · h², h the mean edge length (the paper's m = 1).
   double time_factor = 1.0;
-  // Passes that integrate the normalised gradient of the previous answer again, removing
-  // the Poisson fit's shortening bias on irregular meshes (0: the plain heat method).
-  int refinements = 2;
+  // Passes that integrate the normalised gradient of the previous answer again. They remove
+  // the Poisson fit's shortening bias on irregular synthetic meshes, but measured against
+  // exact geodesics on the real models they double the error (bunny: mean 0.40 -> 0.80 mm),
+  // so the default is the plain heat method.
+  int refinements = 0;
 };
 
 // Distance from every vertex to the nearest source vertex along the surface; exactly 0 on

@@ -93,6 +93,7 @@ void check_ascii_stl(const std::filesystem::path& path) {
   int vertices = 0;
   while (std::getline(in, line)) {
     ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream words(line);
     std::vector<std::string> w;
     for (std::string t; words >> t;) w.push_back(t);
@@ -133,7 +134,8 @@ void check_ascii_stl(const std::filesystem::path& path) {
       state = InSolid;
       ++facets;
     } else {
-      throw InputError(at + "expected " + expected[state] + ", found '" + line.substr(line.find_first_not_of(" \t")) + "'");
+      throw InputError(at + "expected " + expected[state] + ", found '" + line.substr(line.find_first_not_of(" \t"), 40) +
+                       "'");
     }
   }
   if (state != Outside)
@@ -195,6 +197,7 @@ std::string obj_problem(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::string line, unsupported;
   std::size_t number = 0, vertices = 0, faces = 0, lines = 0;
+  long largest = 0, largest_line = 0;  // the largest vertex number a face refers to
   while (std::getline(in, line)) {
     ++number;
     std::istringstream words(line);
@@ -213,6 +216,10 @@ std::string obj_problem(const std::filesystem::path& path) {
       ++vertices;
     } else if (key == "f") {
       ++faces;
+      for (std::string t; words >> t;) {
+        const long i = std::strtol(t.c_str(), nullptr, 10);  // "7", "7/1" or "7/1/3"
+        if (i > largest) largest = i, largest_line = static_cast<long>(number);
+      }
     } else if (key == "l") {
       ++lines;
     } else if (!known.count(key) && unsupported.empty()) {
@@ -220,9 +227,11 @@ std::string obj_problem(const std::filesystem::path& path) {
     }
   }
   if (faces == 0)
-    return "not a triangle mesh: no faces" +
-           (lines ? std::string(", only ") + std::to_string(lines) + " line elements ('l')" : std::string()) + " and " +
-           std::to_string(vertices) + " vertices";
+    return "not a triangle mesh: no faces, only " + std::to_string(vertices) + " vertices" +
+           (lines ? " and " + std::to_string(lines) + " line elements ('l')" : std::string());
+  if (largest > static_cast<long>(vertices))
+    return "the face on line " + std::to_string(largest_line) + " refers to vertex " + std::to_string(largest) +
+           " of " + std::to_string(vertices);
   if (lines) return "line elements ('l') are not supported in a solid";
   return unsupported;
 }

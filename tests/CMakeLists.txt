@@ -24,3 +24,8 @@ isolayer_test(test_geodesics SOURCES test_heat_geodesics.cpp LIBS isolayer_field
 isolayer_test(test_field SOURCES test_field.cpp LIBS isolayer_field_io isolayer_meshio)
 isolayer_test(test_mesh_validation SOURCES test_mesh_validation.cpp LIBS isolayer_meshio)
 isolayer_test(test_runner SOURCES test_runner.cpp LIBS isolayer_field_io)
+
+# Solids built by CGAL booleans, for the tests that need branches, feet and holes.
+add_library(isolayer_test_csg STATIC support/csg.cpp)
+target_link_libraries(isolayer_test_csg PUBLIC isolayer_test_support isolayer_meshio)
+isolayer_test(test_contours SOURCES test_contours.cpp LIBS isolayer_contours_io isolayer_field isolayer_test_csg)

@@ -97,17 +97,20 @@ TEST(HeatGeodesics, ExactMethodMatchesTheAnalyticAnswer) {
 }
 
 TEST(HeatGeodesics, SliverCylinderIsAsAccurateAfterRemeshingAsACleanMesh) {
-  // Full-height slivers (as OpenSCAD writes a cylinder): no vertex inside the wall.
+  // Full-height slivers (as OpenSCAD writes a cylinder): no vertex inside the wall. The
+  // clean mesh to match is a well-made cylinder remeshed to the same edge length (the
+  // perfectly regular one is exact by symmetry, no fair yardstick).
   const TriangleMesh slivers = test::sliver_cylinder(10, 30, 96);
   const auto remeshed = field_of(slivers, field::FieldMethod::Heat, field::RemeshMode::Auto, 0.8);
   EXPECT_GT(remeshed.remesh.faces_remeshed, 0u);
-  const auto clean = field_of(test::cylinder(10, 30, 80, 38), field::FieldMethod::Heat, field::RemeshMode::Never);
+  const auto clean = field_of(test::cylinder(10, 30, 80, 38), field::FieldMethod::Heat, field::RemeshMode::Always, 0.8);
   const auto wall = [](const Eigen::RowVector3d& p) { return radius(p) > 9.9 && p(2) > 1e-9 && p(2) < 29.9; };
   const auto height = [](const Eigen::RowVector3d& p) { return p(2); };
   const FieldError er = compare(remeshed, height, wall), ec = compare(clean, height, wall);
   ASSERT_GT(er.count, 500);
-  EXPECT_LT(er.max_abs, std::max(0.1, 2 * ec.max_abs));
-  EXPECT_LT(er.mean_abs, std::max(0.03, 2 * ec.mean_abs));
+  EXPECT_LT(er.max_abs, 1.25 * ec.max_abs);
+  EXPECT_LT(er.mean_abs, 1.25 * ec.mean_abs);
+  EXPECT_LT(er.mean_abs, 0.005 * 30) << "half a per cent of the height";
   // Without remeshing the wall has no interior vertex at all: δ* cannot follow the height.
   const auto raw = field_of(slivers, field::FieldMethod::Heat, field::RemeshMode::Never);
   EXPECT_EQ(compare(raw, height, wall).count, 0);

@@ -47,7 +47,7 @@ TEST(Runner, RunsThenResumesWithoutRedoingWork) {
   const auto out = test::temp_dir("runner") / "out";
   const auto first = run(out);
   ASSERT_EQ(first.status, 0) << first.err;
-  EXPECT_EQ(test::files_in(out), (std::vector<std::string>{"field.h5", "report.json"}));
+  EXPECT_EQ(test::files_in(out), (std::vector<std::string>{"contours.h5", "field.h5", "report.json"}));
   const auto report = nlohmann::json::parse(test::read_text(out / "report.json"));
   EXPECT_EQ(report["model"]["file"], "mushroom.obj");
   EXPECT_EQ(report["model"]["genus"], 0);

@@ -94,7 +94,9 @@ IsoContour iso_contour(const TriangleMesh& m, const MeshEdges& edges, const Eige
       if (above[static_cast<std::size_t>(a)]) std::swap(a, b);  // a below, b above
       // Eq. 5; t in (0, 1] since values(a) < level <= values(b).
       const double t = (level - values(a)) / (values(b) - values(a));
-      const Eigen::RowVector3d p = m.V.row(a) + t * (m.V.row(b) - m.V.row(a));
+      // At t = 1 the point is vertex b itself, bit for bit, so that the edges around a vertex
+      // the level runs through all give the same point.
+      const Eigen::RowVector3d p = t == 1.0 ? Eigen::RowVector3d(m.V.row(b)) : Eigen::RowVector3d(m.V.row(a) + t * (m.V.row(b) - m.V.row(a)));
       if (!pts.empty() && p == pts.back()) continue;  // the level runs through vertex b
       pts.push_back(p);
       nrm.push_back((normals.row(a) + t * (normals.row(b) - normals.row(a))).normalized());

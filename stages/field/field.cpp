@@ -79,11 +79,16 @@ FieldResult compute_field(const TriangleMesh& input, const FieldOptions& o, cons
     const std::vector<bool> need = faces_needing_remesh(m, o.remesh_options);
     const bool any = std::find(need.begin(), need.end(), true) != need.end();
     if (o.remesh == RemeshMode::Always || any) {
-      m = remeshed(m, o.remesh_options, o.remesh == RemeshMode::Always, r.remesh);
-      r.notes.push_back("remeshed " + std::to_string(r.remesh.faces_remeshed) + " faces (" +
-                        std::to_string(r.remesh.faces_needing) + " too long or thin) to edge " +
-                        std::to_string(o.remesh_options.target_edge) + " mm: " + std::to_string(r.remesh.faces_before) +
-                        " -> " + std::to_string(r.remesh.faces_after) + " faces");
+      RemeshOptions ro = o.remesh_options;
+      ro.base = o.base;
+      m = remeshed(m, ro, o.remesh == RemeshMode::Always, r.remesh);
+      char note[256];
+      std::snprintf(note, sizeof note, "remeshed %zu faces (%zu too long or thin) to edge %.3g mm: %zu -> %zu faces",
+                    r.remesh.faces_remeshed, r.remesh.faces_needing, r.remesh.target_edge, r.remesh.faces_before,
+                    r.remesh.faces_after);
+      r.notes.push_back(note);
+      if (r.remesh.degenerate_removed)
+        r.notes.push_back("removed " + std::to_string(r.remesh.degenerate_removed) + " zero-area faces");
     }
   }
   if (r.remesh.faces_remeshed > 0 || r.cut) check_solid(m, what + " (after cutting and remeshing)");

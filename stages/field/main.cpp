@@ -15,7 +15,7 @@ std::vector<ParamSpec> field_params() {
       choice_param("method", "heat", {"heat", "exact", "height"},
                    "δ* by the heat method, by exact polyhedral geodesics (slow), or δ* = z (planar baseline)"),
       number_param("heat_time_factor", 1.0, 0.0, 1000.0, "", "heat method diffusion time t = factor · h²", true),
-      integer_param("heat_refinements", 2, 0, 20,
+      integer_param("heat_refinements", 0, 0, 20,
                     "passes re-integrating the normalised gradient (removes the heat method's short bias)"),
       list_param("rotate_deg", {0, 0, 0}, 3, "deg", "rotation of the input about x, then y, then z"),
       number_param("scale", 1.0, 0.0, 1e6, "", "uniform scale of the input (after rotation)", true),

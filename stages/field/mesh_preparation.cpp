@@ -3,11 +3,13 @@
 #include <CGAL/Polygon_mesh_processing/clip.h>
 #include <CGAL/Polygon_mesh_processing/detect_features.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 
 #include <Eigen/Geometry>
 #include <numbers>
 
 #include "cgal_surface.h"
+#include "base_region.h"
 #include "error.h"
 
 namespace isolayer::field {
@@ -63,10 +65,16 @@ std::vector<bool> faces_needing_remesh(const TriangleMesh& m, const RemeshOption
 
 TriangleMesh remeshed(const TriangleMesh& mesh, const RemeshOptions& o, bool everywhere, RemeshReport& report) {
   report.faces_before = static_cast<std::size_t>(mesh.F.rows());
-  std::vector<bool> need = faces_needing_remesh(mesh, o);
+  Surface s = cgal::to_surface(mesh);
+  // Zero-area faces (collinear corners, as booleans and CAD exports leave) would stop the
+  // remesher's relaxation step (CGAL 5.5 fails on a vertex with only degenerate faces).
+  PMP::remove_degenerate_faces(s);
+  if (s.has_garbage()) s.collect_garbage();
+  report.degenerate_removed = report.faces_before - s.number_of_faces();
+  const TriangleMesh clean = cgal::to_triangle_mesh(s);  // same vertex and face order as s
+  std::vector<bool> need = faces_needing_remesh(clean, o);
   report.faces_needing = static_cast<std::size_t>(std::count(need.begin(), need.end(), true));
   if (everywhere) need.assign(need.size(), true);
-  Surface s = cgal::to_surface(mesh);
   // Grow the selection by one ring so the remeshed region blends into the untouched one.
   std::vector<bool> region = need;
   for (auto f : s.faces()) {
@@ -80,12 +88,29 @@ TriangleMesh remeshed(const TriangleMesh& mesh, const RemeshOptions& o, bool eve
     if (region[f.idx()]) selected.push_back(f);
   report.faces_remeshed = selected.size();
   if (selected.empty()) {
-    report.faces_after = report.faces_before;
-    return mesh;
+    TriangleMesh out = cgal::to_triangle_mesh(s);
+    report.faces_after = static_cast<std::size_t>(out.F.rows());
+    return out;
   }
   auto sharp = s.add_property_map<Surface::Edge_index, bool>("e:sharp", false).first;
   PMP::detect_sharp_edges(s, o.sharp_angle_deg, sharp);
-  PMP::isotropic_remeshing(selected, o.target_edge, s,
+  // The base rim is a crease whatever its angle: where a wall meets the base at a shallow
+  // angle the remesher would otherwise fold faces across it.
+  const BaseRegion base = find_base(clean, o.base, "remeshing");
+  for (auto e : s.edges()) {
+    const auto h = s.halfedge(e);
+    const auto f = s.face(h), g = s.face(s.opposite(h));
+    if (f != Surface::null_face() && g != Surface::null_face() && base.face_is_base[f.idx()] != base.face_is_base[g.idx()])
+      sharp[e] = true;
+  }
+  // Never coarser than the mesh already is: remeshing is for thin faces, not for
+  // throwing resolution away.
+  std::vector<double> lengths;
+  for (auto e : s.edges()) lengths.push_back(std::sqrt(CGAL::squared_distance(s.point(s.source(s.halfedge(e))), s.point(s.target(s.halfedge(e))))));
+  std::nth_element(lengths.begin(), lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2), lengths.end());
+  const double target = everywhere ? o.target_edge : std::min(o.target_edge, lengths[lengths.size() / 2]);
+  report.target_edge = target;
+  PMP::isotropic_remeshing(selected, target, s,
                            CGAL::parameters::number_of_iterations(static_cast<unsigned>(o.iterations))
                                .edge_is_constrained_map(sharp)
                                .protect_constraints(false)

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "base_region.h"
 #include "mesh.h"
 
 namespace isolayer::field {
@@ -24,12 +25,15 @@ struct RemeshOptions {
   double max_edge_factor = 4.0;  // and so is one with an edge longer than this × target_edge
   int iterations = 3;
   double sharp_angle_deg = 60.0;  // dihedral angles sharper than this are kept as creases
+  BaseOptions base;               // the base rim is always kept as a crease
 };
 
 struct RemeshReport {
   std::size_t faces_needing = 0;   // faces that failed the quality test
   std::size_t faces_remeshed = 0;  // faces in the remeshed region (with its one-ring margin)
+  std::size_t degenerate_removed = 0;  // zero-area faces removed first
   std::size_t faces_before = 0, faces_after = 0;
+  double target_edge = 0;  // the edge length used: the option, or the median edge if finer
 };
 
 // Faces that fail the quality test: too long an edge or too thin.

@@ -1,24 +1,27 @@
 // The paper's planar triangulation (Section 2.2, Fig. 9): the polygon's boundary is the
 // initial front; at the front's smallest angle α_m one, two or three triangles are cut off
 // and the front moves inward until it closes; Lawson flips then make the mesh Delaunay.
+// Holes are first joined to the outer boundary by bridges, so the front starts as a single
+// closed chain (a weakly simple polygon) and ears always exist.
 //
 // Robustness comes from checking every step before taking it: the new triangles must be
 // counter-clockwise and non-degenerate, their new edges must not touch the front, no front
 // vertex may lie in them, and new points must lie inside the front. When a rule of Fig. 9
 // fails the check, the next option is tried: another merge, the simpler rule, the next
 // smallest angle. The plain triangle of Fig. 9(a) at an ear always passes (every simple
-// polygon has an ear), so the front always advances; a budget on new points, after which
-// only ears are cut, bounds the work.
+// polygon has an ear), so the front always advances; a budget on the steps that add points
+// or merge, after which only ears are cut (each removing a front node), bounds the work.
 #include "advancing_front.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
+#include <set>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
 #include <unordered_set>
 #include <utility>
 #include <vector>
@@ -41,6 +44,8 @@ constexpr double kFlatness = 1e-10;
 // A new point closer than this times its distance to ρ_m to a front edge would make a sliver
 // at the next step; it is merged with a front vertex instead.
 constexpr double kClearance = 0.4;
+// How far each new front edge moves from the old edge length towards the target (0..1).
+constexpr double kBlend = 0.5;
 
 double cross(const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(); }
 double orient(const Vec2& a, const Vec2& b, const Vec2& c) { return cross(b - a, c - a); }
@@ -124,36 +129,168 @@ void check_input(const PolygonWithHoles& polygon, const AdvancingFrontOptions& o
   }
 }
 
+// Segments bucketed in a uniform grid of square cells, so that a step's checks look only
+// near the step instead of along the whole front.
+class SegmentGrid {
+ public:
+  SegmentGrid() = default;
+  SegmentGrid(const Vec2& lo, const Vec2& hi, double cell)
+      : origin_(lo), cell_(cell),
+        nx_(1 + static_cast<int>((hi.x() - lo.x()) / cell)),
+        ny_(1 + static_cast<int>((hi.y() - lo.y()) / cell)),
+        cells_(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_)) {}
+
+  void insert(int id, const Vec2& p, const Vec2& q) {
+    for_cells_of(p, q, [&](std::vector<int>& c) { c.push_back(id); });
+  }
+  void erase(int id, const Vec2& p, const Vec2& q) {
+    for_cells_of(p, q, [&](std::vector<int>& c) {
+      const auto it = std::find(c.begin(), c.end(), id);
+      if (it != c.end()) {
+        *it = c.back();
+        c.pop_back();
+      }
+    });
+  }
+
+  // The segments in the cells that the box [lo, hi] overlaps, each once: a superset of those
+  // that come near the box.
+  std::vector<int> near(const Vec2& lo, const Vec2& hi) const {
+    ++stamp_now_;
+    std::vector<int> out;
+    for (int j = iy(lo.y()); j <= iy(hi.y()); ++j)
+      for (int i = ix(lo.x()); i <= ix(hi.x()); ++i)
+        for (int id : cells_[cell_index(i, j)]) {
+          if (stamp_.size() <= static_cast<std::size_t>(id)) stamp_.resize(2 * static_cast<std::size_t>(id) + 16, 0);
+          if (stamp_[id] == stamp_now_) continue;
+          stamp_[id] = stamp_now_;
+          out.push_back(id);
+        }
+    return out;
+  }
+
+ private:
+  int ix(double x) const { return std::clamp(static_cast<int>(std::floor((x - origin_.x()) / cell_)), 0, nx_ - 1); }
+  int iy(double y) const { return std::clamp(static_cast<int>(std::floor((y - origin_.y()) / cell_)), 0, ny_ - 1); }
+  std::size_t cell_index(int i, int j) const { return static_cast<std::size_t>(j) * nx_ + i; }
+
+  // The cells the segment pq passes through (those of its bounding box that its line cuts;
+  // a little margin keeps segments along cell sides in both neighbours).
+  template <class F>
+  void for_cells_of(const Vec2& p, const Vec2& q, F f) {
+    const double pad = 1e-6 * cell_, len = (q - p).norm();
+    for (int j = iy(std::min(p.y(), q.y()) - pad); j <= iy(std::max(p.y(), q.y()) + pad); ++j)
+      for (int i = ix(std::min(p.x(), q.x()) - pad); i <= ix(std::max(p.x(), q.x()) + pad); ++i) {
+        const Vec2 c0 = origin_ + cell_ * Vec2(i, j);
+        int below = 0, above = 0;
+        for (const Vec2& corner : {c0, Vec2(c0 + Vec2(cell_, 0)), Vec2(c0 + Vec2(0, cell_)), Vec2(c0 + Vec2(cell_, cell_))}) {
+          const double d = len > 0 ? orient(p, q, corner) / len : 0.0;
+          below += d < -pad;
+          above += d > pad;
+        }
+        if (below < 4 && above < 4) f(cells_[cell_index(i, j)]);
+      }
+  }
+
+  Vec2 origin_ = Vec2::Zero();
+  double cell_ = 1;
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::vector<int>> cells_;
+  mutable std::vector<unsigned> stamp_;
+  mutable unsigned stamp_now_ = 0;
+};
+
 // The front: closed chains of nodes bounding the part not yet triangulated, which lies on
 // their left. A mesh vertex may sit at several nodes (both sides of a hole's bridge, or a
-// vertex where the front has split in two); each node has its own wedge.
-struct Front {
+// vertex where the front has split in two); each node has its own wedge. Node n's edge goes
+// to next[n]. Besides the chains the front keeps what a step asks for: its nodes by angle,
+// its edge lengths, and its edges in a grid; `link` and `kill` keep them up to date.
+class Front {
+ public:
   std::vector<int> vertex, prev, next;
   std::vector<char> alive;
   int alive_count = 0;
+
+  Front() = default;
+  Front(const std::vector<Vec2>* points, SegmentGrid grid) : points_(points), grid_(std::move(grid)) {}
 
   int add(int v) {
     vertex.push_back(v);
     prev.push_back(-1);
     next.push_back(-1);
     alive.push_back(1);
+    edge_length_.push_back(-1);
+    angle_.push_back(-1);
     ++alive_count;
-    return static_cast<int>(vertex.size()) - 1;
+    const int n = static_cast<int>(vertex.size()) - 1;
+    live_.push_back(n);
+    return n;
   }
+
   void link(int a, int b) {
+    drop_edge(a);
     next[a] = b;
     prev[b] = a;
+    edge_length_[a] = (pos(b) - pos(a)).norm();
+    lengths_.insert(edge_length_[a]);
+    grid_.insert(a, pos(a), pos(b));
+    changed_.push_back(a);
+    changed_.push_back(b);
   }
+
   void kill(int n) {
+    drop_edge(n);
     if (alive[n]) --alive_count;
     alive[n] = 0;
+    stale_ = true;
+    changed_.push_back(n);
   }
-  std::vector<int> alive_nodes() const {
-    std::vector<int> out;
-    for (int n = 0; n < static_cast<int>(vertex.size()); ++n)
-      if (alive[n]) out.push_back(n);
-    return out;
+
+  const Vec2& pos(int n) const { return (*points_)[vertex[n]]; }
+
+  // Interior angle α at a node: from its edge out counter-clockwise to its edge in.
+  double angle(int n) const { return ccw_angle(pos(next[n]) - pos(n), pos(prev[n]) - pos(n)); }
+
+  // The live nodes ordered by angle, smallest first.
+  const std::set<std::pair<double, int>>& by_angle() {
+    for (int n : changed_) {
+      if (angle_[n] >= 0) by_angle_.erase({angle_[n], n});
+      angle_[n] = -1;
+      if (!alive[n] || prev[n] < 0 || next[n] < 0) continue;
+      angle_[n] = angle(n);
+      by_angle_.insert({angle_[n], n});
+    }
+    changed_.clear();
+    return by_angle_;
   }
+
+  double shortest_edge() const { return lengths_.empty() ? 0.0 : *lengths_.begin(); }
+
+  // Nodes whose edges may come near the box [lo, hi].
+  std::vector<int> edges_near(const Vec2& lo, const Vec2& hi) const { return grid_.near(lo, hi); }
+
+  const std::vector<int>& alive_nodes() const {
+    if (stale_) std::erase_if(live_, [&](int n) { return !alive[n]; });
+    stale_ = false;
+    return live_;
+  }
+
+ private:
+  void drop_edge(int a) {
+    if (edge_length_[a] < 0) return;
+    lengths_.erase(lengths_.find(edge_length_[a]));
+    grid_.erase(a, pos(a), pos(next[a]));
+    edge_length_[a] = -1;
+  }
+
+  const std::vector<Vec2>* points_ = nullptr;
+  SegmentGrid grid_;
+  std::vector<double> edge_length_, angle_;  // -1: none
+  std::multiset<double> lengths_;
+  std::set<std::pair<double, int>> by_angle_;
+  std::vector<int> changed_;  // nodes whose angle is to be recomputed
+  mutable std::vector<int> live_;
+  mutable bool stale_ = false;
 };
 
 // One way to advance the front at node m: the chain that replaces m between a = prev(m) and
@@ -213,12 +350,24 @@ class FrontMesher {
       }
     }
     eps_ = 1e-9 * (hi - lo).norm();  // length tolerance of the predicates, relative to the size
+    lo_ = lo;
+    hi_ = hi;
+  }
+
+  // Grid cells of about the target edge, so that a step's checks visit a few cells; larger
+  // if that would make far more cells than the mesh will have vertices.
+  SegmentGrid make_grid() const {
+    const Vec2 size = hi_ - lo_;
+    const double max_cells = 4.0 * (static_cast<double>(points_.size()) + size.prod() / (target_ * target_)) + 1024;
+    const double cell = std::max({target_, std::sqrt(size.prod() / std::min(max_cells, 4e6)), 1e-6 * size.norm()});
+    return SegmentGrid(lo_ - Vec2::Constant(cell), hi_ + Vec2::Constant(cell), cell);
   }
 
   int loop_size(int l) const { return static_cast<int>(polygon_.loops[l].rows()); }
   int loop_vertex(int l, int i) const { return loop_offset_[l] + (i % loop_size(l) + loop_size(l)) % loop_size(l); }
 
   void build_front() {
+    front_ = Front(&points_, make_grid());
     int first = -1, last = -1;
     for (int i = 0; i < loop_size(0); ++i) {
       const int n = front_.add(loop_vertex(0, i));
@@ -249,7 +398,7 @@ class FrontMesher {
     for (int i = 1; i < loop_size(hole); ++i)
       if (points_[loop_vertex(hole, i)].x() > points_[loop_vertex(hole, m)].x()) m = i;
     const Vec2& pm = points_[loop_vertex(hole, m)];
-    std::vector<int> nodes = front_.alive_nodes();
+    std::vector<int> nodes = front_.alive_nodes();  // a copy: the splice adds nodes
     std::sort(nodes.begin(), nodes.end(), [&](int a, int b) {
       return (pos(a) - pm).squaredNorm() < (pos(b) - pm).squaredNorm();
     });
@@ -283,70 +432,67 @@ class FrontMesher {
     return true;
   }
 
+  // The front becomes ... V, bridge points, M, the hole in its order, M, bridge points back,
+  // V ... . The bridge is divided into pieces of at most the target length (interior
+  // vertices, shared by both sides): a long front edge would otherwise stay one long mesh
+  // edge, since the front only grows from its vertices.
   void splice_hole(int v, int hole, int m) {
     const int after = front_.next[v];
+    const int vm = loop_vertex(hole, m);
+    const std::vector<int> bridge = bridge_points(points_[front_.vertex[v]], points_[vm]);
+    std::vector<int> chain(bridge);
+    for (int i = 0; i <= loop_size(hole); ++i) chain.push_back(loop_vertex(hole, m + i));
+    chain.insert(chain.end(), bridge.rbegin(), bridge.rend());
+    chain.push_back(front_.vertex[v]);
     int cur = v;
-    for (int i = 0; i <= loop_size(hole); ++i) {  // M, the hole in its order, M again
-      const int n = front_.add(loop_vertex(hole, m + i));
+    for (int vertex : chain) {
+      const int n = front_.add(vertex);
       front_.link(cur, n);
       cur = n;
     }
-    const int v_again = front_.add(front_.vertex[v]);
-    front_.link(cur, v_again);
-    front_.link(v_again, after);
+    front_.link(cur, after);
   }
 
-  // The number of new points an advancing front at this edge length needs is about the area
-  // over that of an equilateral triangle's worth (√3/2 t²); four times that, plus the
-  // boundary, is a generous budget. Beyond it only ears are cut, each removing a node.
+  // New interior vertices dividing the segment from p to q evenly, none of it longer than
+  // the target.
+  std::vector<int> bridge_points(Vec2 p, Vec2 q) {  // copies: points_ grows here
+    const int pieces = static_cast<int>(std::ceil((q - p).norm() / target_ - 1e-9));
+    std::vector<int> ids;
+    for (int k = 1; k < pieces; ++k) {
+      ids.push_back(static_cast<int>(points_.size()));
+      points_.push_back(p + (q - p) * (static_cast<double>(k) / pieces));
+      source_.push_back({});
+    }
+    return ids;
+  }
+
+  // An advancing front at edge length t adds about one point per √3/2 t² of area; four
+  // times that plus four per boundary node is a generous budget for the steps of Fig. 9(b)
+  // and (c). Beyond it only ears are cut. Each such step adds at most two nodes and each ear
+  // removes one, so the hard bound on all steps below is never reached by a simple polygon.
   void set_budgets() {
     double area = 0;
     for (const Points2& loop : polygon_.loops) area += signed_area(loop);
     const double expected = area / (0.866 * target_ * target_);
     const double nodes = static_cast<double>(front_.alive_count);
-    new_point_budget_ = static_cast<long>(std::min(4 * expected + 4 * nodes + 100, 1e9));
-    max_steps_ = 3 * new_point_budget_ + 2 * static_cast<long>(nodes) + 100;
+    rule_step_budget_ = static_cast<long>(std::min(4 * expected + 4 * nodes + 100, 1e9));
+    max_steps_ = 3 * rule_step_budget_ + 2 * static_cast<long>(nodes) + 100;
   }
 
   // --- The front ---------------------------------------------------------------------------
 
-  const Vec2& pos(int node) const { return points_[front_.vertex[node]]; }
-
-  // Interior angle α of the front at a node: from the edge to its successor counter-clockwise
-  // to the edge to its predecessor.
-  double angle(int n) const { return ccw_angle(pos(front_.next[n]) - pos(n), pos(front_.prev[n]) - pos(n)); }
+  const Vec2& pos(int node) const { return front_.pos(node); }
 
   bool in_node_wedge(int n, const Vec2& p) const {
     return in_wedge(pos(n), pos(front_.next[n]), pos(front_.prev[n]), p);
-  }
-
-  double shortest_front_edge() const {
-    double s = std::numeric_limits<double>::infinity();
-    for (int n : front_.alive_nodes()) s = std::min(s, (pos(front_.next[n]) - pos(n)).norm());
-    return s;
-  }
-
-  // Even-odd test against all front chains; the two sides of a bridge cancel.
-  bool inside_front(const Vec2& p) const {
-    bool inside = false;
-    for (int n : front_.alive_nodes()) {
-      const Vec2 &a = pos(n), &b = pos(front_.next[n]);
-      if ((a.y() > p.y()) != (b.y() > p.y()) &&
-          p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
-        inside = !inside;
-    }
-    return inside;
   }
 
   // --- One step (Fig. 9) -------------------------------------------------------------------
 
   // Tries the nodes from the smallest angle up; only convex ones, as Fig. 9 assumes α_m < 180°.
   bool advance_once() {
-    merge_distance_ = 0.5 * shortest_front_edge();  // the paper's merge threshold
-    std::vector<std::pair<double, int>> order;
-    for (int n : front_.alive_nodes()) order.emplace_back(angle(n), n);
-    std::sort(order.begin(), order.end());
-    for (const auto& [alpha, m] : order) {
+    merge_distance_ = 0.5 * front_.shortest_edge();  // the paper's merge threshold
+    for (const auto& [alpha, m] : front_.by_angle()) {
       if (alpha >= kPi - kAngleEps) break;
       if (try_node(m, alpha)) return true;
     }
@@ -360,19 +506,25 @@ class FrontMesher {
     return try_chain(m, {});  // the simplest rule as the last resort
   }
 
-  bool ears_only() const { return new_points_ >= new_point_budget_; }
+  bool ears_only() const { return rule_steps_ >= rule_step_budget_; }
 
-  // Distance of a new point from ρ_m: the adjacent front edge length l, so that the new
-  // triangles are near isosceles, blended half way towards the target so that the front's
-  // edges approach the target edge length instead of copying the boundary's.
-  double step_length(double l) const { return 0.5 * (l + target_); }
+  // Distance of a new point from ρ_m, for a new triangle with angle beta at ρ_m and an
+  // adjacent front edge of length l: chosen so that its new front edge has the length d, the
+  // front edge blended towards the target (the front's edges then approach the target edge
+  // length instead of shrinking as the front turns, and the triangle is isosceles when
+  // d = l). If d is too short to be reached, the foot of the perpendicular is used.
+  double step_length(double l, double beta) const {
+    const double d = l + kBlend * (target_ - l);
+    const double s = l * std::sin(beta);
+    return l * std::cos(beta) + std::sqrt(std::max(d * d - s * s, 0.0));
+  }
 
   // Fig. 9(b): triangles <ρ_{m-1}, ρ_m, ρ_new> and <ρ_m, ρ_{m+1}, ρ_new>, ρ_new on the bisector.
   bool try_bisector(int m, double alpha) {
     const int a = front_.prev[m], b = front_.next[m];
-    const double h = step_length(0.5 * ((pos(a) - pos(m)).norm() + (pos(b) - pos(m)).norm()));
+    const double h = step_length(0.5 * ((pos(a) - pos(m)).norm() + (pos(b) - pos(m)).norm()), alpha / 2);
     const Vec2 p = pos(m) + h * rotate((pos(b) - pos(m)).normalized(), alpha / 2);
-    return try_point(m, p, h, {});
+    return try_point(m, p, h);
   }
 
   // Fig. 9(c): three triangles with ρ_new1, ρ_new2 on the trisectors; each is merged with a
@@ -380,9 +532,9 @@ class FrontMesher {
   bool try_trisectors(int m, double alpha) {
     const int a = front_.prev[m], b = front_.next[m];
     const Vec2 ub = (pos(b) - pos(m)).normalized();
-    const Vec2 pa = pos(m) + step_length((pos(a) - pos(m)).norm()) * rotate(ub, 2 * alpha / 3);
-    const Vec2 pb = pos(m) + step_length((pos(b) - pos(m)).norm()) * rotate(ub, alpha / 3);
-    const Slot sa = merged_or_new(m, pa, {}), sb = merged_or_new(m, pb, {});
+    const Vec2 pa = pos(m) + step_length((pos(a) - pos(m)).norm(), alpha / 3) * rotate(ub, 2 * alpha / 3);
+    const Vec2 pb = pos(m) + step_length((pos(b) - pos(m)).norm(), alpha / 3) * rotate(ub, alpha / 3);
+    const Slot sa = merged_or_new(m, pa), sb = merged_or_new(m, pb);
     if (sa.node >= 0 && sb.node >= 0 && front_.vertex[sa.node] == front_.vertex[sb.node]) return false;
     return try_chain(m, {sa, sb});
   }
@@ -390,8 +542,8 @@ class FrontMesher {
   // A new point p as the one-point chain at m: merged with the nearest front node if that is
   // within the merge distance, else p itself; if that fails, merged with the other front
   // nodes within h of p, nearest first.
-  bool try_point(int m, const Vec2& p, double h, const std::vector<int>& exclude) {
-    const std::vector<int> near = nodes_near(m, p, h, exclude);
+  bool try_point(int m, const Vec2& p, double h) {
+    const std::vector<int> near = nodes_near(m, p, h);
     const bool close = !near.empty() && (pos(near[0]) - p).norm() < merge_distance_;
     if (!close && try_chain(m, {Slot{-1, p}})) return true;
     for (int q : near)
@@ -399,20 +551,19 @@ class FrontMesher {
     return false;
   }
 
-  Slot merged_or_new(int m, const Vec2& p, const std::vector<int>& exclude) const {
-    const std::vector<int> near = nodes_near(m, p, merge_distance_, exclude);
+  Slot merged_or_new(int m, const Vec2& p) const {
+    const std::vector<int> near = nodes_near(m, p, merge_distance_);
     return near.empty() ? Slot{-1, p} : Slot{near[0], Vec2::Zero()};
   }
 
   // Front nodes within r of p, nearest first, other than those of ρ_{m-1}, ρ_m, ρ_{m+1}
   // (merging with those would flatten a triangle).
-  std::vector<int> nodes_near(int m, const Vec2& p, double r, const std::vector<int>& exclude) const {
+  std::vector<int> nodes_near(int m, const Vec2& p, double r) const {
     const std::array<int, 3> own = {front_.vertex[front_.prev[m]], front_.vertex[m], front_.vertex[front_.next[m]]};
     std::vector<std::pair<double, int>> found;
-    for (int n : front_.alive_nodes()) {
+    for (int n : front_.edges_near(p - Vec2::Constant(r), p + Vec2::Constant(r))) {
       const int v = front_.vertex[n];
       if (std::find(own.begin(), own.end(), v) != own.end()) continue;
-      if (std::find(exclude.begin(), exclude.end(), v) != exclude.end()) continue;
       const double d = (pos(n) - p).norm();
       if (d < r) found.emplace_back(d, n);
     }
@@ -463,12 +614,16 @@ class FrontMesher {
   }
 
   // New points inside the front and clear of its edges (other than ρ_m's two, which go).
+  // Inside: the spoke ρ_m→p leaves ρ_m into its wedge and, by clear_of_front, crosses no
+  // front edge, so p is in the region the front bounds (an exact, local stand-in for a
+  // point-in-polygon test over the whole front).
   bool new_points_sound(int m, const Chain& chain) const {
     for (const Slot& s : chain) {
       if (s.node >= 0) continue;
-      if (!inside_front(s.point)) return false;
+      if (!in_node_wedge(m, s.point)) return false;
       const double clearance = kClearance * (s.point - pos(m)).norm();
-      for (int n : front_.alive_nodes()) {
+      const Vec2 reach = Vec2::Constant(clearance);
+      for (int n : front_.edges_near(s.point - reach, s.point + reach)) {
         if (n == m || front_.next[n] == m) continue;
         if (segment_distance(s.point, pos(n), pos(front_.next[n])) < clearance) return false;
       }
@@ -480,24 +635,39 @@ class FrontMesher {
   // in order, so the new triangles lie inside the front there (edges sharing a vertex are not
   // tested for crossing, so this is what keeps them from folding over the front).
   bool wedges_kept(int m, const Chain& chain) const {
-    const int a = front_.prev[m], b = front_.next[m];
-    std::vector<Vec2> path{pos(a)};
-    for (const Slot& s : chain) path.push_back(slot_point(s));
-    path.push_back(pos(b));
-    if (!in_node_wedge(a, path[1]) || !in_node_wedge(b, path[path.size() - 2])) return false;
-    for (std::size_t k = 0; k < chain.size(); ++k) {
-      const int q = chain[k].node;
-      if (q < 0) continue;
-      const Vec2 out = pos(front_.next[q]) - pos(q);
-      const double opening = ccw_angle(out, pos(front_.prev[q]) - pos(q));
-      const double t_in = ccw_angle(out, path[k] - pos(q)), t_out = ccw_angle(out, path[k + 2] - pos(q));
-      if (!(t_in > kAngleEps && t_in < t_out && t_out < opening - kAngleEps)) return false;
+    std::vector<Slot> path{{front_.prev[m], Vec2::Zero()}};  // ρ_{m-1}, the chain, ρ_{m+1}
+    path.insert(path.end(), chain.begin(), chain.end());
+    path.push_back({front_.next[m], Vec2::Zero()});
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      if (path[k].node < 0) continue;
+      const Slot* in = k > 0 ? &path[k - 1] : nullptr;  // ρ_{m-1} keeps its edge in
+      const Slot* out = k + 1 < path.size() ? &path[k + 1] : nullptr;  // ρ_{m+1} its edge out
+      if (!fits_wedge(path[k].node, in, out)) return false;
     }
     return true;
   }
 
+  // The new edges at front node q, in from `in` and out to `out`, lie strictly inside q's
+  // wedge, `in` before `out` counter-clockwise from q's edge out. A new edge may lie on a side
+  // of the wedge only if it is that front edge reversed: it then closes it.
+  bool fits_wedge(int q, const Slot* in, const Slot* out) const {
+    const Vec2 edge_out = pos(front_.next[q]) - pos(q);
+    const double opening = ccw_angle(edge_out, pos(front_.prev[q]) - pos(q));
+    auto inside = [&](double t) { return t > kAngleEps && t < opening - kAngleEps; };
+    const bool in_closes = in && in->node >= 0 && same_vertex(in->node, front_.next[q]);
+    const bool out_closes = out && out->node >= 0 && same_vertex(out->node, front_.prev[q]);
+    const double t_in = in ? ccw_angle(edge_out, slot_point(*in) - pos(q)) : opening;
+    const double t_out = out ? ccw_angle(edge_out, slot_point(*out) - pos(q)) : 0.0;
+    if (in && !in_closes && !inside(t_in)) return false;
+    if (out && !out_closes && !inside(t_out)) return false;
+    return !(in && out && !in_closes && !out_closes) || t_in < t_out;
+  }
+
+  bool same_vertex(int n1, int n2) const { return front_.vertex[n1] == front_.vertex[n2]; }
+
   // No new edge touches a front edge away from their shared vertices, and no front vertex
-  // lies in a new triangle (this also catches a whole front chain inside one).
+  // lies in a new triangle (this also catches a whole front chain inside one). Only front
+  // edges near the fan can touch it, and each vertex starts an edge, so the grid suffices.
   bool clear_of_front(const Fan& f) const {
     struct Edge {
       Vec2 p, q;
@@ -506,7 +676,13 @@ class FrontMesher {
     std::vector<Edge> fresh;
     for (std::size_t k = 0; k + 1 < f.rim.size(); ++k) fresh.push_back({f.rim[k], f.rim[k + 1], f.rim_id[k], f.rim_id[k + 1]});
     for (std::size_t k = 1; k + 1 < f.rim.size(); ++k) fresh.push_back({f.centre, f.rim[k], f.centre_id, f.rim_id[k]});
-    for (int n : front_.alive_nodes()) {
+    Vec2 lo = f.centre, hi = f.centre;
+    for (const Vec2& p : f.rim) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const Vec2 pad = Vec2::Constant(2 * eps_);
+    for (int n : front_.edges_near(lo - pad, hi + pad)) {
       const int u = front_.vertex[n], w = front_.vertex[front_.next[n]];
       for (const Edge& e : fresh)
         if (u != e.i && u != e.j && w != e.i && w != e.j && segments_touch(e.p, e.q, pos(n), pos(front_.next[n]), eps_))
@@ -526,7 +702,6 @@ class FrontMesher {
   // the chain's next entry (the two wedges left on either side of the new triangles).
   void apply(int m, const Chain& chain) {
     const int a = front_.prev[m], b = front_.next[m];
-    std::vector<int> rim_vertex{front_.vertex[b]};
     std::vector<int> touched{a, b};
     int cur = a;
     std::vector<int> path_vertex{front_.vertex[a]};
@@ -534,7 +709,6 @@ class FrontMesher {
       if (s.node < 0) {
         points_.push_back(s.point);
         source_.push_back({});
-        ++new_points_;
         const int n = front_.add(static_cast<int>(points_.size()) - 1);
         front_.link(cur, n);
         cur = n;
@@ -553,6 +727,7 @@ class FrontMesher {
     for (std::size_t k = path_vertex.size() - 1; k > 0; --k)  // the fan from b back to a
       triangles_.push_back({front_.vertex[m], path_vertex[k], path_vertex[k - 1]});
     front_.kill(m);
+    if (!chain.empty()) ++rule_steps_;
     drop_closed(touched);
   }
 
@@ -596,9 +771,10 @@ class FrontMesher {
   std::vector<PlanarMesh::BoundarySource> source_;
   std::vector<std::array<int, 3>> triangles_;
   Front front_;
+  Vec2 lo_ = Vec2::Zero(), hi_ = Vec2::Zero();  // the polygon's bounding box
   double eps_ = 0;
   double merge_distance_ = 0;
-  long new_points_ = 0, new_point_budget_ = 0, max_steps_ = 0;
+  long rule_steps_ = 0, rule_step_budget_ = 0, max_steps_ = 0;
 };
 
 // --- Delaunay flips ------------------------------------------------------------------------
@@ -632,67 +808,118 @@ double angle_at(const Vec2& w, const Vec2& u, const Vec2& v) {
   return std::atan2(std::abs(cross(a, b)), a.dot(b));
 }
 
+// Lawson's flip algorithm on a triangle-adjacency structure: a stack of edges to examine,
+// each flip examining again the four edges around it.
 class Flipper {
  public:
-  explicit Flipper(PlanarMesh& mesh) : mesh_(mesh), fixed_(polygon_edges(mesh)) {
-    for (Eigen::Index t = 0; t < mesh_.triangles.rows(); ++t)
-      for (int k = 0; k < 3; ++k) owner_[directed_key(corner(t, k), corner(t, k + 1))] = static_cast<int>(t);
+  explicit Flipper(PlanarMesh& mesh) : T_(mesh.triangles), V_(mesh.vertices), fixed_(polygon_edges(mesh)) {
+    build_adjacency();
   }
 
   void run() {
-    std::vector<std::pair<int, int>> stack;
-    for (const auto& [key, t] : owner_) stack.emplace_back(static_cast<int>(key >> 32), static_cast<int>(key & 0xffffffffu));
-    const double t = static_cast<double>(mesh_.triangles.rows());
-    const double cap = 1000 + 200 * t + 0.5 * t * t;  // Lawson needs O(n²) flips at worst
+    std::vector<Side> stack;
+    for (int t = 0; t < triangle_count(); ++t)
+      for (int k = 0; k < 3; ++k) stack.push_back({t, k, corner(t, k), corner(t, k + 1)});
+    const double n = static_cast<double>(triangle_count());
+    const double cap = 1000 + 200 * n + 0.5 * n * n;  // Lawson needs O(n²) flips at worst
     double flips = 0;
     while (!stack.empty()) {
-      const auto [u, v] = stack.back();
+      const Side e = stack.back();
       stack.pop_back();
-      if (!flip_if_illegal(u, v, stack)) continue;
+      if (corner(e.t, e.k) != e.u || corner(e.t, e.k + 1) != e.v) continue;  // moved by a flip since
+      if (!illegal(e.t, e.k)) continue;
+      flip(e.t, e.k, stack);
       if (++flips > cap) throw std::runtime_error("make_delaunay: edge flips do not converge");
     }
   }
 
  private:
-  int corner(Eigen::Index t, int k) const { return mesh_.triangles(t, k % 3); }
-  Vec2 point(int v) const { return mesh_.vertices.row(v).transpose(); }
+  struct Side {  // side k of triangle t, from corner k (u) to corner k + 1 (v)
+    int t, k, u, v;
+  };
 
-  int owner(int u, int v) const {
-    const auto it = owner_.find(directed_key(u, v));
-    return it == owner_.end() ? -1 : it->second;
+  int triangle_count() const { return static_cast<int>(T_.rows()); }
+  int corner(int t, int k) const { return T_(t, k % 3); }
+  Vec2 point(int v) const { return V_.row(v).transpose(); }
+
+  // neighbour_[3t + k]: the triangle across side k of t, or -1 on the mesh's boundary.
+  void build_adjacency() {
+    struct Entry {
+      std::uint64_t key;
+      int t, k;
+    };
+    std::vector<Entry> sides;
+    for (int t = 0; t < triangle_count(); ++t)
+      for (int k = 0; k < 3; ++k) sides.push_back({undirected_key(corner(t, k), corner(t, k + 1)), t, k});
+    std::sort(sides.begin(), sides.end(), [](const Entry& a, const Entry& b) { return a.key < b.key; });
+    neighbour_.assign(sides.size(), -1);
+    for (std::size_t i = 0; i < sides.size();) {
+      std::size_t j = i;
+      while (j < sides.size() && sides[j].key == sides[i].key) ++j;
+      if (j - i > 2) throw std::invalid_argument("make_delaunay: an edge is shared by more than two triangles");
+      if (j - i == 2) {
+        neighbour_[3 * sides[i].t + sides[i].k] = sides[i + 1].t;
+        neighbour_[3 * sides[i + 1].t + sides[i + 1].k] = sides[i].t;
+      }
+      i = j;
+    }
   }
 
-  // The vertex after u→v in triangle t.
-  int apex(int t, int u, int v) const {
+  // The side of triangle t that runs from u to v.
+  int side_of(int t, int u, int v) const {
     for (int k = 0; k < 3; ++k)
-      if (corner(t, k) == u && corner(t, k + 1) == v) return corner(t, k + 2);
+      if (corner(t, k) == u && corner(t, k + 1) == v) return k;
     return -1;
   }
 
-  // Flips u–v if it is interior, not a polygon edge, and the angles opposite it sum to more
-  // than π (the local Delaunay test); then its four outer edges are queued.
-  bool flip_if_illegal(int u, int v, std::vector<std::pair<int, int>>& stack) {
-    const int t1 = owner(u, v), t2 = owner(v, u);
-    if (t1 < 0 || t2 < 0 || fixed_.count(undirected_key(u, v))) return false;
-    const int w = apex(t1, u, v), x = apex(t2, v, u);
+  // Side k of t is interior, not a polygon edge, and the angles opposite it sum to more than
+  // π (the local Delaunay test fails), with the two triangles forming a convex quad.
+  bool illegal(int t1, int k1) const {
+    const int t2 = neighbour_[3 * t1 + k1];
+    if (t2 < 0) return false;
+    const int u = corner(t1, k1), v = corner(t1, k1 + 1), w = corner(t1, k1 + 2);
+    const int k2 = side_of(t2, v, u);
+    if (k2 < 0) return false;  // inconsistently oriented neighbours: leave them
+    const int x = corner(t2, k2 + 2);
     const Vec2 pu = point(u), pv = point(v), pw = point(w), px = point(x);
     if (angle_at(pw, pu, pv) + angle_at(px, pu, pv) <= kPi + 1e-12) return false;
-    if (!(orient(pw, pu, px) > 0 && orient(px, pv, pw) > 0)) return false;  // quad not convex
-    owner_.erase(directed_key(u, v));
-    owner_.erase(directed_key(v, u));
-    mesh_.triangles.row(t1) << w, u, x;
-    mesh_.triangles.row(t2) << x, v, w;
-    owner_[directed_key(u, x)] = t1;
-    owner_[directed_key(x, w)] = t1;
-    owner_[directed_key(v, w)] = t2;
-    owner_[directed_key(w, x)] = t2;
-    stack.insert(stack.end(), {{u, x}, {x, v}, {v, w}, {w, u}});
-    return true;
+    if (!(orient(pw, pu, px) > 0 && orient(px, pv, pw) > 0)) return false;
+    return !fixed_.count(undirected_key(u, v));
   }
 
-  PlanarMesh& mesh_;
+  // Replaces u–v, shared by t1 = (u, v, w) and t2 = (v, u, x), with w–x: t1 = (w, u, x),
+  // t2 = (x, v, w); the triangles across the outer sides are relinked.
+  void flip(int t1, int k1, std::vector<Side>& stack) {
+    const int t2 = neighbour_[3 * t1 + k1];
+    const int u = corner(t1, k1), v = corner(t1, k1 + 1), w = corner(t1, k1 + 2);
+    const int k2 = side_of(t2, v, u);
+    const int x = corner(t2, k2 + 2);
+    const int across_vw = neighbour_[3 * t1 + (k1 + 1) % 3], across_wu = neighbour_[3 * t1 + (k1 + 2) % 3];
+    const int across_ux = neighbour_[3 * t2 + (k2 + 1) % 3], across_xv = neighbour_[3 * t2 + (k2 + 2) % 3];
+    T_.row(t1) << w, u, x;
+    T_.row(t2) << x, v, w;
+    set_neighbours(t1, {across_wu, across_ux, t2});
+    set_neighbours(t2, {across_xv, across_vw, t1});
+    relink(across_ux, t2, t1);
+    relink(across_vw, t1, t2);
+    stack.insert(stack.end(), {{t1, 0, w, u}, {t1, 1, u, x}, {t2, 0, x, v}, {t2, 1, v, w}});
+  }
+
+  void set_neighbours(int t, const std::array<int, 3>& n) {
+    for (int k = 0; k < 3; ++k) neighbour_[3 * t + k] = n[k];
+  }
+
+  // Triangle t, which bordered `from`, now borders `to` across the same side.
+  void relink(int t, int from, int to) {
+    if (t < 0) return;
+    for (int k = 0; k < 3; ++k)
+      if (neighbour_[3 * t + k] == from) neighbour_[3 * t + k] = to;
+  }
+
+  Triangles& T_;
+  const Points2& V_;
   std::unordered_set<std::uint64_t> fixed_;
-  std::unordered_map<std::uint64_t, int> owner_;  // directed edge → its triangle
+  std::vector<int> neighbour_;
 };
 
 }  // namespace
