@@ -1,0 +1,17 @@
+#pragma once
+// Triangulation by CGAL's constrained Delaunay refinement (Mesh_2): a quality alternative to
+// the paper's advancing front, with a bound on the smallest angle.
+#include "planar_mesh.h"
+
+namespace isolayer::fill {
+
+struct DelaunayRefinementOptions {
+  double target_edge = 1.0;  // upper bound on edge length
+  double shape_bound = 0.125;  // CGAL's B = 1/(4 sin² α): 0.125 bounds the smallest angle α at 20.7°
+};
+
+// Refinement may split polygon edges (to keep triangles well shaped next to them): the
+// new vertices are listed after the polygon's own with their boundary_source (loop, edge, t).
+PlanarMesh delaunay_refinement(const PolygonWithHoles& polygon, const DelaunayRefinementOptions& options);
+
+}  // namespace isolayer::fill

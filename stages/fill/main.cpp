@@ -1,0 +1,72 @@
+// isolayer-fill contours.h5 -o fill.h5: per layer patch, resampled loops, PCA frame (Eq. 6)
+// and a planar triangulation (Fig. 8-9).
+#include <tbb/parallel_for.h>
+
+#include "contours_io.h"
+#include "error.h"
+#include "fill.h"
+#include "fill_io.h"
+#include "log.h"
+#include "stage_cli.h"
+
+using namespace isolayer;
+
+namespace {
+
+std::vector<ParamSpec> fill_params() {
+  return {
+      optional_number_param("edge_mm", 0.0, 100.0, "mm", "target edge length of layer meshes (default: process.step_over_mm)"),
+      number_param("chordal_error_mm", 0.05, 0.0, 10.0, "mm", "ε0: largest distance between a loop's spline and its chords", true),
+      choice_param("triangulation", "delaunay", {"delaunay", "advancing_front"},
+                   "CGAL Delaunay refinement (quality bound), or the paper's advancing front (Fig. 9) with Delaunay flips"),
+  };
+}
+
+void run(const StageContext& ctx) {
+  fill::FillOptions o;
+  const auto edge = ctx.params.optional_number("edge_mm");
+  if (edge && !(*edge > 0)) throw InputError("fill.edge_mm must be positive (or \"none\")");
+  o.target_edge = edge.value_or(ctx.process.number("step_over_mm"));
+  o.max_chordal_error = ctx.params.number("chordal_error_mm");
+  o.method = ctx.params.choice("triangulation") == "delaunay" ? fill::TriangulationMethod::DelaunayRefinement
+                                                              : fill::TriangulationMethod::AdvancingFront;
+  const auto levels = contours::read_contours(ctx.inputs.at(0));
+  std::vector<fill::FilledLevelPatch> patches;
+  std::vector<std::vector<Points3>> loops;
+  std::vector<Eigen::Vector3d> dps;
+  for (std::size_t k = 0; k < levels.size(); ++k)
+    for (const auto& p : levels[k].patches) {
+      patches.push_back({static_cast<int>(k), levels[k].delta, {}});
+      std::vector<Points3> l;
+      for (int i : p.loops) l.push_back(levels[k].contour.loops[static_cast<std::size_t>(i)].points);
+      loops.push_back(std::move(l));
+      dps.push_back(p.frame.dp);
+    }
+  std::vector<std::string> errors(patches.size());
+  tbb::parallel_for(std::size_t{0}, patches.size(), [&](std::size_t i) {
+    try {
+      patches[i].patch = fill::fill_patch(loops[i], dps[i], o);
+    } catch (const std::exception& e) {
+      errors[i] = e.what();
+    }
+  });
+  for (std::size_t i = 0; i < patches.size(); ++i)
+    if (!errors[i].empty())
+      throw std::runtime_error("patch " + std::to_string(i) + " at δ = " + std::to_string(patches[i].delta) + ": " + errors[i]);
+  std::size_t circle = 0, triangles = 0;
+  for (const auto& p : patches) {
+    circle += p.patch.flattening == fill::Flattening::CircleMap;
+    triangles += static_cast<std::size_t>(p.patch.planar.triangles.rows());
+  }
+  log_line(std::to_string(patches.size()) + " patches, " + std::to_string(triangles) + " triangles, " +
+           std::to_string(circle) + " non-simple projections mapped to a circle");
+  fill::write_fill(ctx.output, patches, ctx.provenance());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return stage_main(argc, argv,
+                    {"fill", "Resample each layer patch's loops, flatten them (Eq. 6) and triangulate the plane region",
+                     {"CONTOURS.h5"}, fill_params(), run});
+}
