@@ -1,4 +1,5 @@
 add_subdirectory(field)
 add_subdirectory(contours)
 add_subdirectory(fill)
+add_subdirectory(harmonic)
 add_subdirectory(run)

@@ -96,7 +96,15 @@ std::optional<std::string> stale_reason(const std::filesystem::path& output, con
   if (!std::filesystem::exists(output, ec)) return "no output yet";
   try {
     const h5::Reader r(output);
-    r.validate(stage);
+    // A stage's file is named after the stage; the artefact it holds names its schema
+    // (the harmonic stage writes layers).
+    const auto artefact = r.string_attribute("", h5::kAttrArtefact);
+    if (!artefact) return "not an isolayer artefact";
+    try {
+      r.validate(*artefact);
+    } catch (const std::out_of_range&) {
+      return "holds an unknown artefact '" + *artefact + "'";
+    }
     const h5::Provenance p = r.provenance();
     if (p.stage != stage) return "made by stage " + p.stage;
     if (r.string_attribute("", h5::kAttrToolVersion).value_or("") != kToolVersion) return "made by another version";

@@ -1,0 +1,64 @@
+#include "harmonic_io.h"
+
+#include <nlohmann/json.hpp>
+
+namespace isolayer::harmonic {
+
+void write_layers(const std::filesystem::path& path, const std::vector<Layer>& layers, const h5::Provenance& prov) {
+  std::vector<std::int64_t> level, clipped, outside, v_off{0}, f_off{0}, faces;
+  std::vector<double> delta, normals, vertices;
+  std::size_t clipped_count = 0, triangles = 0, emptied = 0;
+  for (const auto& l : layers) {
+    level.push_back(l.level);
+    delta.push_back(l.delta);
+    normals.insert(normals.end(), l.pca_normal.data(), l.pca_normal.data() + 3);
+    clipped.push_back(l.clipped);
+    outside.push_back(static_cast<std::int64_t>(l.outside_before));
+    clipped_count += l.clipped;
+    emptied += l.clipped && l.mesh.F.rows() == 0;
+    for (Eigen::Index i = 0; i < l.mesh.V.rows(); ++i) vertices.insert(vertices.end(), {l.mesh.V(i, 0), l.mesh.V(i, 1), l.mesh.V(i, 2)});
+    for (Eigen::Index f = 0; f < l.mesh.F.rows(); ++f) faces.insert(faces.end(), {l.mesh.F(f, 0), l.mesh.F(f, 1), l.mesh.F(f, 2)});
+    triangles += static_cast<std::size_t>(l.mesh.F.rows());
+    v_off.push_back(static_cast<std::int64_t>(vertices.size() / 3));
+    f_off.push_back(static_cast<std::int64_t>(faces.size() / 3));
+  }
+  h5::Writer w(path, "layers");
+  w.write("layers/level", level, "level index (into contours.h5 levels) of each layer patch");
+  w.write("layers/delta", delta, "iso-level δ of each layer patch", "mm");
+  w.write("layers/pca_normal", std::span<const double>(normals), {layers.size(), 3}, "PCA direction d_p of each patch (Eq. 6), towards growth");
+  w.write("layers/clipped", clipped, "1 where the harmonic surface left the part and was clipped to it");
+  w.write("layers/outside_vertices", outside, "vertices outside the part before clipping");
+  w.write_csr("mesh/vertices", vertices, 3, v_off, "layer mesh vertices (Eq. 7-9), patch by patch", "mm");
+  w.write_csr("mesh/faces", faces, 3, f_off, "layer triangles, vertex indices local to the patch");
+  nlohmann::json j;
+  j["harmonic"] = {{"layers", layers.size()}, {"triangles", triangles}, {"clipped_layers", clipped_count}, {"emptied_layers", emptied}};
+  w.attribute("", "report", j.dump());
+  w.commit(prov);
+}
+
+std::vector<Layer> read_layers(const std::filesystem::path& path) {
+  h5::Reader r(path);
+  r.validate("layers");
+  const auto level = r.read_ints("layers/level").data;
+  const auto delta = r.read_doubles("layers/delta").data;
+  const auto normals = r.read_matrix<double>("layers/pca_normal");
+  const auto clipped = r.read_ints("layers/clipped").data;
+  const auto outside = r.read_ints("layers/outside_vertices").data;
+  const auto V = r.read_matrix<double>("mesh/vertices/data");
+  const auto v_off = r.read_ints("mesh/vertices/offsets").data;
+  const auto F = r.read_matrix<int>("mesh/faces/data");
+  const auto f_off = r.read_ints("mesh/faces/offsets").data;
+  std::vector<Layer> layers(level.size());
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    layers[i].level = static_cast<int>(level[i]);
+    layers[i].delta = delta[i];
+    layers[i].pca_normal = normals.row(static_cast<Eigen::Index>(i)).transpose();
+    layers[i].clipped = clipped[i] != 0;
+    layers[i].outside_before = static_cast<std::size_t>(outside[i]);
+    layers[i].mesh.V = V.middleRows(v_off[i], v_off[i + 1] - v_off[i]);
+    layers[i].mesh.F = F.middleRows(f_off[i], f_off[i + 1] - f_off[i]);
+  }
+  return layers;
+}
+
+}  // namespace isolayer::harmonic

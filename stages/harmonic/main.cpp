@@ -1,0 +1,64 @@
+// isolayer-harmonic fill.h5 field.h5 -o layers.h5: each planar layer mesh mapped onto its 3D
+// contour by the harmonic map (Eq. 7-9), clipped to the part where it leaves it.
+#include <tbb/parallel_for.h>
+
+#include "clip_to_solid.h"
+#include "field_io.h"
+#include "fill_io.h"
+#include "harmonic.h"
+#include "harmonic_io.h"
+#include "log.h"
+#include "stage_cli.h"
+
+using namespace isolayer;
+
+namespace {
+
+std::vector<ParamSpec> harmonic_params() {
+  return {
+      number_param("outside_tolerance_mm", 0.1, 0.0, 10.0, "mm",
+                   "an interior layer vertex farther than this outside the part makes the layer be clipped to it "
+                   "(the contour and its spline lie within the mesh's faceting of the surface)"),
+  };
+}
+
+void run(const StageContext& ctx) {
+  const auto patches = fill::read_fill(ctx.inputs.at(0));
+  const field::FieldResult part = field::read_field(ctx.inputs.at(1));
+  const harmonic::SolidClipper solid(part.mesh);
+  const double tolerance = ctx.params.number("outside_tolerance_mm");
+  std::vector<harmonic::Layer> layers(patches.size());
+  std::vector<std::string> errors(patches.size());
+  tbb::parallel_for(std::size_t{0}, patches.size(), [&](std::size_t i) {
+    try {
+      const auto& p = patches[i];
+      layers[i].level = p.level;
+      layers[i].delta = p.delta;
+      layers[i].pca_normal = p.patch.frame.dp;
+      layers[i].mesh = harmonic::harmonic_layer(p.patch.planar, p.patch.position, p.patch.on_boundary);
+      layers[i].outside_before = solid.outside_vertices(layers[i].mesh, p.patch.on_boundary, tolerance);
+    } catch (const std::exception& e) {
+      errors[i] = e.what();
+    }
+  });
+  for (std::size_t i = 0; i < layers.size(); ++i)
+    if (!errors[i].empty())
+      throw std::runtime_error("layer patch " + std::to_string(i) + " at δ = " + std::to_string(patches[i].delta) + ": " + errors[i]);
+  tbb::parallel_for(std::size_t{0}, layers.size(), [&](std::size_t i) {
+    if (layers[i].outside_before == 0) return;
+    layers[i].mesh = solid.clipped(layers[i].mesh, tolerance);
+    layers[i].clipped = true;
+  });
+  std::size_t clipped = 0;
+  for (const auto& l : layers) clipped += l.clipped;
+  log_line(std::to_string(layers.size()) + " layer patches, " + std::to_string(clipped) + " clipped to the part");
+  harmonic::write_layers(ctx.output, layers, ctx.provenance());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return stage_main(argc, argv,
+                    {"harmonic", "Map each planar layer mesh onto its contour by the harmonic map (Eq. 7-9)",
+                     {"FILL.h5", "FIELD.h5"}, harmonic_params(), run});
+}
