@@ -47,7 +47,8 @@ TEST(Runner, RunsThenResumesWithoutRedoingWork) {
   const auto out = test::temp_dir("runner") / "out";
   const auto first = run(out);
   ASSERT_EQ(first.status, 0) << first.err;
-  EXPECT_EQ(test::files_in(out), (std::vector<std::string>{"contours.h5", "field.h5", "report.json"}));
+  EXPECT_EQ(test::files_in(out),
+            (std::vector<std::string>{"contours.h5", "field.h5", "fill.h5", "harmonic.h5", "report.json"}));
   const auto report = nlohmann::json::parse(test::read_text(out / "report.json"));
   EXPECT_EQ(report["model"]["file"], "mushroom.obj");
   EXPECT_EQ(report["model"]["genus"], 0);
@@ -91,13 +92,15 @@ TEST(Runner, ACorruptedArtefactIsRebuiltNotTrusted) {
 TEST(Runner, KilledAtAnyMomentThenRestartedGivesIdenticalOutput) {
   const auto clean = test::temp_dir("clean") / "out";
   ASSERT_EQ(run(clean).status, 0);
-  const auto expected = hash_file(clean / "field.h5");
-  for (int ms : {0, 5, 20, 50, 90, 150, 250, 400}) {
+  const auto artefacts = test::files_in(clean);
+  // Moments spread over the whole run (about a second for this part on two cores).
+  for (int ms : {0, 5, 20, 50, 100, 180, 260, 350, 450, 600, 800, 1000}) {
     const auto out = test::temp_dir("killed") / "out";
     run_and_kill(out, std::chrono::milliseconds(ms));
     const auto resumed = run(out);
     ASSERT_EQ(resumed.status, 0) << "killed after " << ms << " ms: " << resumed.err;
-    EXPECT_EQ(hash_file(out / "field.h5"), expected) << "killed after " << ms << " ms";
+    for (const auto& f : artefacts)
+      if (f.ends_with(".h5")) EXPECT_EQ(hash_file(out / f), hash_file(clean / f)) << f << ", killed after " << ms << " ms";
     for (const auto& f : test::files_in(out)) EXPECT_EQ(f.find(".tmp"), std::string::npos) << f;
   }
 }
