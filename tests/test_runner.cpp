@@ -9,7 +9,10 @@
 #include <thread>
 
 #include "cli.h"
+#include "h5file.h"
 #include "hash.h"
+
+#include <regex>
 
 extern char** environ;
 
@@ -133,4 +136,28 @@ TEST(Runner, BadMeshStopsWithTheStagesMessageAndLeavesNothing) {
   const auto missing = test::run_program("isolayer", {"run", (dir / "none.stl").string(), "-o", (dir / "out").string()});
   EXPECT_EQ(missing.status, 2);
   EXPECT_NE(missing.err.find("none.stl: no such file"), std::string::npos) << missing.err;
+}
+
+TEST(Runner, XdmfSidecarsPointAtDatasetsOfTheirShape) {
+  const auto out = test::temp_dir("xdmf") / "out";
+  ASSERT_EQ(run(out).status, 0);
+  int items = 0;
+  for (const char* stage : {"field", "contours", "fill", "harmonic"}) {
+    const auto xmf = out / (std::string(stage) + ".xmf");
+    ASSERT_TRUE(std::filesystem::exists(xmf)) << xmf;
+    const std::string text = test::read_text(xmf);
+    EXPECT_EQ(text.rfind("<?xml", 0), 0u);
+    const h5::Reader r(out / (std::string(stage) + ".h5"));
+    const std::regex item("<DataItem Dimensions=\"([0-9 ]+)\"[^>]*>([^:<]+):/([^<]+)</DataItem>");
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), item); it != std::sregex_iterator(); ++it) {
+      const std::string dims = (*it)[1], file = (*it)[2], dataset = (*it)[3];
+      EXPECT_EQ(file, std::string(stage) + ".h5");
+      ASSERT_TRUE(r.has(dataset)) << stage << ": " << dataset;
+      std::string shape;
+      for (auto d : r.info(dataset).shape) shape += (shape.empty() ? "" : " ") + std::to_string(d);
+      EXPECT_EQ(dims, shape) << stage << ": " << dataset;
+      ++items;
+    }
+  }
+  EXPECT_GE(items, 16);
 }

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "xdmf.h"
+
 namespace isolayer::contours {
 namespace {
 
@@ -87,7 +89,22 @@ void write_contours(const std::filesystem::path& path, const std::vector<Level>&
   w.write_csr("patches/loops", patch_loops, 1, patch_offsets, "loop indices of each patch, the outer loop first");
   w.write("patches/frame", std::span<const double>(frames), {patch_level.size(), 12},
           "PCA frame of each patch's loops (Eq. 6): centroid (mm), d1, d2, d_p (unit; d_p towards growth)");
+  // For viewing: each loop as closed polyline segments over the global point list, and
+  // each point's level.
+  std::vector<std::int64_t> segments;
+  std::vector<double> point_delta;
+  for (std::size_t l = 0; l + 1 < point_offsets.size(); ++l) {
+    const auto b = point_offsets[l], e = point_offsets[l + 1];
+    for (auto i = b; i < e; ++i) {
+      segments.insert(segments.end(), {i, i + 1 < e ? i + 1 : b});
+      point_delta.push_back(delta[static_cast<std::size_t>(loop_level[l])]);
+    }
+  }
+  w.write("view/segments", std::span<const std::int64_t>(segments), {n_points, 2}, "loop segments as pairs of point indices (for viewers)");
+  w.write("view/point_delta", point_delta, "level δ of each contour point (for viewers)", "mm");
   w.attribute("", "report", contours_report(levels, loop_level.size(), patch_level.size()).dump());
+  xdmf::write_sidecar(path, {{"contours", "Polyline", "view/segments", n_points, 2, "loops/points/data", n_points, 3,
+                              {{"delta", "view/point_delta", false, 1, n_points}, {"normal", "loops/normals", false, 3, n_points}}}});
   w.commit(prov);
 }
 

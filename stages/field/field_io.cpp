@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mesh_geometry.h"
+#include "xdmf.h"
 
 namespace isolayer::field {
 namespace {
@@ -57,6 +58,11 @@ void write_field(const std::filesystem::path& path, const FieldResult& f, const 
   for (const auto& n : f.notes) notes += (notes.empty() ? "" : "; ") + n;
   w.attribute("", "mesh_notes", notes.empty() ? std::string("none") : notes);
   w.attribute("", "report", field_report(f, input_name).dump());
+  const auto nv = static_cast<std::uint64_t>(f.mesh.V.rows()), nf = static_cast<std::uint64_t>(f.mesh.F.rows());
+  xdmf::write_sidecar(path, {{"part", "Triangle", "mesh/faces", nf, 3, "mesh/vertices", nv, 3,
+                              {{"delta", "field/delta", false, 1, nv},
+                               {"normal", "mesh/vertex_normals", false, 3, nv},
+                               {"base", "base/face_is_base", true, 1, nf}}}});
   w.commit(provenance);
 }
 

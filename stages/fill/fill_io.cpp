@@ -3,6 +3,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "xdmf.h"
+
 namespace isolayer::fill {
 namespace {
 
@@ -40,7 +42,8 @@ nlohmann::json fill_report(const std::vector<FilledLevelPatch>& patches) {
 
 void write_fill(const std::filesystem::path& path, const std::vector<FilledLevelPatch>& patches, const h5::Provenance& prov) {
   std::vector<std::int64_t> level, flattening, v_off{0}, f_off{0}, faces, boundary;
-  std::vector<double> delta, frames, xy, xyz;
+  std::vector<double> delta, frames, xy, xyz, vertex_delta;
+  std::vector<std::int64_t> global_faces;
   for (const auto& p : patches) {
     level.push_back(p.level);
     delta.push_back(p.delta);
@@ -53,8 +56,12 @@ void write_fill(const std::filesystem::path& path, const std::vector<FilledLevel
       xyz.insert(xyz.end(), {p.patch.position(i, 0), p.patch.position(i, 1), p.patch.position(i, 2)});
       boundary.push_back(p.patch.on_boundary[static_cast<std::size_t>(i)]);
     }
-    for (Eigen::Index f = 0; f < m.triangles.rows(); ++f)
+    const std::int64_t base = v_off.back();
+    for (Eigen::Index f = 0; f < m.triangles.rows(); ++f) {
       faces.insert(faces.end(), {m.triangles(f, 0), m.triangles(f, 1), m.triangles(f, 2)});
+      global_faces.insert(global_faces.end(), {base + m.triangles(f, 0), base + m.triangles(f, 1), base + m.triangles(f, 2)});
+    }
+    vertex_delta.insert(vertex_delta.end(), static_cast<std::size_t>(m.vertices.rows()), p.delta);
     v_off.push_back(static_cast<std::int64_t>(xy.size() / 2));
     f_off.push_back(static_cast<std::int64_t>(faces.size() / 3));
   }
@@ -70,7 +77,14 @@ void write_fill(const std::filesystem::path& path, const std::vector<FilledLevel
   w.write("mesh2d/on_boundary", std::span<const std::int64_t>(boundary), {nv}, "1 for vertices on the patch's boundary loops");
   w.write("mesh2d/position3d", std::span<const double>(xyz), {nv, 3},
           "3D position: on the boundary the point on the loop's spline, inside the lift of the planar point", "mm");
+  const std::uint64_t nf = global_faces.size() / 3;
+  w.write("view/faces", std::span<const std::int64_t>(global_faces), {nf, 3}, "planar triangles with global vertex indices (for viewers)");
+  w.write("view/vertex_delta", vertex_delta, "level δ of each vertex's patch (for viewers)", "mm");
   w.attribute("", "report", fill_report(patches).dump());
+  xdmf::write_sidecar(path, {{"planar layers (lifted to 3D)", "Triangle", "view/faces", nf, 3, "mesh2d/position3d", nv, 3,
+                              {{"delta", "view/vertex_delta", false, 1, nv}, {"on_boundary", "mesh2d/on_boundary", false, 1, nv}}},
+                             {"planar layers (2D)", "Triangle", "view/faces", nf, 3, "mesh2d/vertices/data", nv, 2,
+                              {{"delta", "view/vertex_delta", false, 1, nv}}}});
   w.commit(prov);
 }
 

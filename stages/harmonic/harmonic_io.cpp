@@ -2,11 +2,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "xdmf.h"
+
 namespace isolayer::harmonic {
 
 void write_layers(const std::filesystem::path& path, const std::vector<Layer>& layers, const h5::Provenance& prov) {
   std::vector<std::int64_t> level, clipped, outside, v_off{0}, f_off{0}, faces;
-  std::vector<double> delta, normals, vertices;
+  std::vector<double> delta, normals, vertices, vertex_delta;
+  std::vector<std::int64_t> global_faces;
   std::size_t clipped_count = 0, triangles = 0, emptied = 0;
   for (const auto& l : layers) {
     level.push_back(l.level);
@@ -17,7 +20,12 @@ void write_layers(const std::filesystem::path& path, const std::vector<Layer>& l
     clipped_count += l.clipped;
     emptied += l.clipped && l.mesh.F.rows() == 0;
     for (Eigen::Index i = 0; i < l.mesh.V.rows(); ++i) vertices.insert(vertices.end(), {l.mesh.V(i, 0), l.mesh.V(i, 1), l.mesh.V(i, 2)});
-    for (Eigen::Index f = 0; f < l.mesh.F.rows(); ++f) faces.insert(faces.end(), {l.mesh.F(f, 0), l.mesh.F(f, 1), l.mesh.F(f, 2)});
+    const std::int64_t base = v_off.back();
+    for (Eigen::Index f = 0; f < l.mesh.F.rows(); ++f) {
+      faces.insert(faces.end(), {l.mesh.F(f, 0), l.mesh.F(f, 1), l.mesh.F(f, 2)});
+      global_faces.insert(global_faces.end(), {base + l.mesh.F(f, 0), base + l.mesh.F(f, 1), base + l.mesh.F(f, 2)});
+    }
+    vertex_delta.insert(vertex_delta.end(), static_cast<std::size_t>(l.mesh.V.rows()), l.delta);
     triangles += static_cast<std::size_t>(l.mesh.F.rows());
     v_off.push_back(static_cast<std::int64_t>(vertices.size() / 3));
     f_off.push_back(static_cast<std::int64_t>(faces.size() / 3));
@@ -30,6 +38,11 @@ void write_layers(const std::filesystem::path& path, const std::vector<Layer>& l
   w.write("layers/outside_vertices", outside, "vertices outside the part before clipping");
   w.write_csr("mesh/vertices", vertices, 3, v_off, "layer mesh vertices (Eq. 7-9), patch by patch", "mm");
   w.write_csr("mesh/faces", faces, 3, f_off, "layer triangles, vertex indices local to the patch");
+  const std::uint64_t nv = vertices.size() / 3, nf = global_faces.size() / 3;
+  w.write("view/faces", std::span<const std::int64_t>(global_faces), {nf, 3}, "layer triangles with global vertex indices (for viewers)");
+  w.write("view/vertex_delta", vertex_delta, "level δ of each vertex's layer (for viewers)", "mm");
+  xdmf::write_sidecar(path, {{"layers", "Triangle", "view/faces", nf, 3, "mesh/vertices/data", nv, 3,
+                              {{"delta", "view/vertex_delta", false, 1, nv}}}});
   nlohmann::json j;
   j["harmonic"] = {{"layers", layers.size()}, {"triangles", triangles}, {"clipped_layers", clipped_count}, {"emptied_layers", emptied}};
   w.attribute("", "report", j.dump());
