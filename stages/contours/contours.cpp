@@ -18,6 +18,7 @@ Level make_level(const FieldSurface& surface, IsoContour contour, double interva
   l.delta = contour.level;
   l.interval = interval;
   l.mean_thickness = mean_thickness(contour, interval, below);
+  assign_components(contour, surface.edges, surface.delta);
   l.patches = group_patches(contour);
   l.contour = std::move(contour);
   return l;

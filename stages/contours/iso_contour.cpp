@@ -64,8 +64,6 @@ IsoContour iso_contour(const TriangleMesh& m, const MeshEdges& edges, const Eige
   out.level = level;
   std::vector<char> above(static_cast<std::size_t>(n));
   for (int v = 0; v < n; ++v) above[static_cast<std::size_t>(v)] = values(v) >= level;
-  out.above_component_of_vertex = side_components(edges, above, true, n);
-  out.below_component_of_vertex = side_components(edges, above, false, n);
 
   // In each crossed face the segment runs from its above->below side to its below->above
   // side (counter-clockwise order), which leaves the part above on the left.
@@ -113,14 +111,24 @@ IsoContour iso_contour(const TriangleMesh& m, const MeshEdges& edges, const Eige
       loop.points.row(static_cast<Eigen::Index>(i)) = pts[i];
       loop.normals.row(static_cast<Eigen::Index>(i)) = nrm[i];
     }
-    loop.above_component = out.above_component_of_vertex[static_cast<std::size_t>(loop.edges.front()[1])];
-    loop.below_component = out.below_component_of_vertex[static_cast<std::size_t>(loop.edges.front()[0])];
     if (loop.points.rows() >= 3)
       out.loops.push_back(std::move(loop));
     else
       ++out.point_loops;
   }
   return out;
+}
+
+void assign_components(IsoContour& c, const MeshEdges& edges, const Eigen::VectorXd& values) {
+  const int n = static_cast<int>(values.size());
+  std::vector<char> above(static_cast<std::size_t>(n));
+  for (int v = 0; v < n; ++v) above[static_cast<std::size_t>(v)] = values(v) >= c.level;
+  c.above_component_of_vertex = side_components(edges, above, true, n);
+  c.below_component_of_vertex = side_components(edges, above, false, n);
+  for (auto& loop : c.loops) {
+    loop.above_component = c.above_component_of_vertex[static_cast<std::size_t>(loop.edges.front()[1])];
+    loop.below_component = c.below_component_of_vertex[static_cast<std::size_t>(loop.edges.front()[0])];
+  }
 }
 
 }  // namespace isolayer::contours

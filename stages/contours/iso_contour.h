@@ -42,7 +42,12 @@ struct IsoContour {
 // where the level passes exactly through a vertex, the points of its edges coincide there
 // and are kept once. Loops are listed from their smallest crossed edge id, so the result
 // depends only on the mesh and the values.
+// Loop components are left unset (-1): assign_components fills them in, for the contours
+// that are kept (the level search extracts many that are not).
 IsoContour iso_contour(const TriangleMesh& mesh, const MeshEdges& edges, const Eigen::VectorXd& values,
                        const Points3& vertex_normals, double level);
+
+// The components of the surface above and below the level, per vertex and per loop.
+void assign_components(IsoContour& contour, const MeshEdges& edges, const Eigen::VectorXd& values);
 
 }  // namespace isolayer::contours

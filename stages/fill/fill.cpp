@@ -36,7 +36,8 @@ FilledPatch fill_patch(const std::vector<Points3>& loops, const Eigen::Vector3d&
   if (o.method == TriangulationMethod::AdvancingFront) {
     out.planar = advancing_front(flat.polygon, {o.target_edge, true});
   } else {
-    out.planar = delaunay_refinement(flat.polygon, {o.target_edge, 0.125});
+    // CGAL bounds the longest edge; 1.5 × the target makes the mean edge about the target.
+    out.planar = delaunay_refinement(flat.polygon, {1.5 * o.target_edge, 0.125});
   }
   // 3D positions: boundary vertices from the loop's spline (also those refinement added on a
   // boundary edge: at the arc length between the edge's ends, not on the straight chord).
