@@ -161,3 +161,27 @@ TEST(Runner, XdmfSidecarsPointAtDatasetsOfTheirShape) {
   }
   EXPECT_GE(items, 16);
 }
+
+TEST(Runner, CurvedLayerStagesRefuseBadParametersAndMissingInputs) {
+  const auto dir = test::temp_dir("stageparams");
+  const auto out = dir / "out";
+  ASSERT_EQ(run(out).status, 0);
+  // ε0 must be positive.
+  auto r = test::run_program("isolayer-fill", {(out / "contours.h5").string(), "-o", (dir / "f.h5").string(),
+                                               "--set", "fill.chordal_error_mm=0"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("fill.chordal_error_mm"), std::string::npos) << r.err;
+  // A level outside the field's range.
+  r = test::run_program("isolayer-contours", {(out / "field.h5").string(), "-o", (dir / "c.h5").string(), "--set",
+                                              "contours.levels_mm=[1, 5, 1000]"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("contours.levels_mm: level 1000 is outside"), std::string::npos) << r.err;
+  // A missing input artefact, and one of the wrong kind.
+  r = test::run_program("isolayer-harmonic", {(dir / "none.h5").string(), (out / "field.h5").string(), "-o", (dir / "h.h5").string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("none.h5: no such file"), std::string::npos) << r.err;
+  r = test::run_program("isolayer-fill", {(out / "field.h5").string(), "-o", (dir / "f.h5").string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("is a 'field' artefact, expected 'contours'"), std::string::npos) << r.err;
+  EXPECT_EQ(test::files_in(dir).size(), test::files_in(out).size() + 0u) << "no partial outputs next to the run";
+}
