@@ -25,8 +25,14 @@ Progress::Progress(std::string label, long total)
       start_(std::chrono::steady_clock::now()),
       last_(start_) {}
 
+void Progress::step() {
+  const long done = ++done_;
+  if (draw_) update(done);
+}
+
 void Progress::update(long done) {
   if (!draw_) return;
+  std::lock_guard lock(mutex_);
   const auto now = std::chrono::steady_clock::now();
   // Draw only once a step has run for a while, and then at most ten times a second.
   if (now - start_ < std::chrono::milliseconds(500) || now - last_ < std::chrono::milliseconds(100)) return;

@@ -1,7 +1,9 @@
 #pragma once
 // Messages and progress on stderr. Progress is drawn only when stderr is a terminal, so logs
 // and CI output stay quiet and deterministic.
+#include <atomic>
 #include <chrono>
+#include <mutex>
 #include <string>
 #include <string_view>
 
@@ -15,6 +17,7 @@ void set_log_quiet(bool quiet);
 
 // A progress indication for a step that may take more than a second:
 //   Progress p("heat solve", n); ... p.update(i); ... (done on destruction)
+// step() counts one more item done; both may be called from parallel workers.
 class Progress {
  public:
   Progress(std::string label, long total);
@@ -22,11 +25,14 @@ class Progress {
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
   void update(long done);
+  void step();
 
  private:
   std::string label_;
   long total_;
   bool draw_;
+  std::atomic<long> done_{0};
+  std::mutex mutex_;
   std::chrono::steady_clock::time_point start_, last_;
 };
 

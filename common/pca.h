@@ -3,6 +3,7 @@
 // directions, the last one (least variance, "most irrelevant") being the projection
 // direction d_p of a contour and the thickness direction of Eq. 10.
 #include <Eigen/Core>
+#include <vector>
 
 #include "mesh.h"
 
@@ -20,6 +21,16 @@ struct PrincipalFrame {
     return {q.dot(d1), q.dot(d2)};
   }
   Eigen::Vector3d lift(const Eigen::Vector2d& x) const { return centroid + x(0) * d1 + x(1) * d2; }
+  // The twelve numbers artefacts store a frame as: centroid, d1, d2, dp.
+  void append_to(std::vector<double>& out) const {
+    for (const Eigen::Vector3d* v : {&centroid, &d1, &d2, &dp}) out.insert(out.end(), v->data(), v->data() + 3);
+  }
+  static PrincipalFrame from(const double* twelve) {
+    PrincipalFrame f;
+    Eigen::Vector3d* v[4] = {&f.centroid, &f.d1, &f.d2, &f.dp};
+    for (int j = 0; j < 4; ++j) *v[j] = Eigen::Map<const Eigen::Vector3d>(twelve + 3 * j);
+    return f;
+  }
   // Turns dp (and d2) around so the frame stays right-handed: (d1, d2, dp).
   void flip() {
     dp = -dp;

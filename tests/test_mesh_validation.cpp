@@ -213,7 +213,7 @@ std::string expect_accepted(const fs::path& input) {
   const fs::path out_dir = test::temp_dir("out");
   const test::Run r = test::run_program("isolayer-field", {input.string(), "-o", field_output(out_dir).string()});
   EXPECT_EQ(r.status, kExitOk) << r.err;
-  EXPECT_EQ(test::files_in(out_dir), std::vector<std::string>{"field.h5"});
+  EXPECT_EQ(test::files_in(out_dir), std::vector<std::string>({"field.h5", "field.xmf"}));
   return r.err;
 }
 

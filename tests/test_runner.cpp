@@ -51,7 +51,8 @@ TEST(Runner, RunsThenResumesWithoutRedoingWork) {
   const auto first = run(out);
   ASSERT_EQ(first.status, 0) << first.err;
   EXPECT_EQ(test::files_in(out),
-            (std::vector<std::string>{"contours.h5", "field.h5", "fill.h5", "harmonic.h5", "report.json"}));
+            (std::vector<std::string>{"contours.h5", "contours.xmf", "field.h5", "field.xmf", "fill.h5", "fill.xmf",
+                                      "harmonic.h5", "harmonic.xmf", "report.json"}));
   const auto report = nlohmann::json::parse(test::read_text(out / "report.json"));
   EXPECT_EQ(report["model"]["file"], "mushroom.obj");
   EXPECT_EQ(report["model"]["genus"], 0);

@@ -12,19 +12,6 @@ void append_rows(std::vector<double>& out, const Points3& p) {
     for (int k = 0; k < 3; ++k) out.push_back(p(i, k));
 }
 
-void append_frame(std::vector<double>& out, const PrincipalFrame& f) {
-  for (const Eigen::Vector3d* v : {&f.centroid, &f.d1, &f.d2, &f.dp})
-    for (int k = 0; k < 3; ++k) out.push_back((*v)(k));
-}
-
-PrincipalFrame frame_from(const std::vector<double>& d, std::size_t p) {
-  PrincipalFrame f;
-  Eigen::Vector3d* v[4] = {&f.centroid, &f.d1, &f.d2, &f.dp};
-  for (int j = 0; j < 4; ++j)
-    for (int k = 0; k < 3; ++k) (*v[j])(k) = d[12 * p + 3 * static_cast<std::size_t>(j) + static_cast<std::size_t>(k)];
-  return f;
-}
-
 nlohmann::json contours_report(const std::vector<Level>& levels, std::size_t loops, std::size_t patches) {
   std::size_t widest = 0, point_loops = 0, holes = 0;
   for (const auto& l : levels) {
@@ -56,7 +43,7 @@ void write_contours(const std::filesystem::path& path, const std::vector<Level>&
     for (const auto& patch : l.patches) {
       const auto patch_id = static_cast<std::int64_t>(patch_level.size());
       patch_level.push_back(static_cast<std::int64_t>(k));
-      append_frame(frames, patch.frame);
+      patch.frame.append_to(frames);
       for (std::size_t j = 0; j < patch.loops.size(); ++j) {
         const ContourLoop& loop = l.contour.loops[static_cast<std::size_t>(patch.loops[j])];
         patch_loops.push_back(static_cast<std::int64_t>(loop_level.size()));
@@ -133,7 +120,7 @@ std::vector<Level> read_contours(const std::filesystem::path& path) {
   for (std::size_t p = 0; p + 1 < patch_offsets.size(); ++p) {
     Level& l = levels.at(static_cast<std::size_t>(patch_level[p]));
     LayerPatch patch;
-    patch.frame = frame_from(frames, p);
+    patch.frame = PrincipalFrame::from(&frames[12 * p]);
     for (auto i = patch_offsets[p]; i < patch_offsets[p + 1]; ++i) {
       const auto loop = static_cast<std::size_t>(patch_loops[static_cast<std::size_t>(i)]);
       const auto begin = offsets[loop], count = offsets[loop + 1] - begin;

@@ -63,8 +63,8 @@ void run(const StageContext& ctx) {
   const std::string input = ctx.inputs.at(0).string();
   const LoadedMesh loaded = read_solid(ctx.inputs.at(0));
   field::FieldResult result = field::compute_field(loaded.mesh, options, input);
+  for (const auto& n : result.notes) log_line(n);  // read_solid has logged its own repairs
   result.notes.insert(result.notes.begin(), loaded.report.notes.begin(), loaded.report.notes.end());
-  for (const auto& n : result.notes) log_line(n);
   log_line(std::to_string(result.mesh.F.rows()) + " faces, base " + std::to_string(result.base.face_count) +
            " faces in " + std::to_string(result.base.l0.count()) + " loops, δ*max " + std::to_string(result.delta_max) +
            " mm (" + field::field_method_name(result.method) + ")");

@@ -1,6 +1,7 @@
 // The paper's planar triangulation (Section 2.2, Fig. 9): the polygon's boundary is the
 // initial front; at the front's smallest angle α_m one, two or three triangles are cut off
-// and the front moves inward until it closes; Lawson flips then make the mesh Delaunay.
+// and the front moves inward until it closes; Lawson flips (delaunay_flips.cpp) then make
+// the mesh Delaunay.
 // Holes are first joined to the outer boundary by bridges, so the front starts as a single
 // closed chain (a weakly simple polygon) and ears always exist.
 //
@@ -12,6 +13,8 @@
 // polygon has an ear), so the front always advances; a budget on the steps that add points
 // or merge, after which only ears are cut (each removing a front node), bounds the work.
 #include "advancing_front.h"
+#include "planar_predicates.h"
+#include "segment_grid.h"
 
 #include <algorithm>
 #include <array>
@@ -29,15 +32,13 @@
 namespace isolayer::fill {
 namespace {
 
-using Vec2 = Eigen::Vector2d;
+using namespace planar;
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 
 // Fig. 9's thresholds on the smallest front angle α_m.
 constexpr double kOneTriangleMax = 80 * kDeg;   // (a): close α_m with one triangle
 constexpr double kTwoTrianglesMax = 130 * kDeg;  // (b): two, new point on the bisector; (c) above
-// Angles within this of 0 or of a wedge's opening count as on its side, not inside it.
-constexpr double kAngleEps = 1e-9;
 // A triangle is degenerate when twice its area is below this times its longest edge squared
 // (its smallest angle is then below about 1e-10 rad).
 constexpr double kFlatness = 1e-10;
@@ -46,63 +47,6 @@ constexpr double kFlatness = 1e-10;
 constexpr double kClearance = 0.4;
 // How far each new front edge moves from the old edge length towards the target (0..1).
 constexpr double kBlend = 0.5;
-
-double cross(const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(); }
-double orient(const Vec2& a, const Vec2& b, const Vec2& c) { return cross(b - a, c - a); }
-
-// Angle swept counter-clockwise from direction u to direction v, in [0, 2π).
-double ccw_angle(const Vec2& u, const Vec2& v) {
-  const double a = std::atan2(cross(u, v), u.dot(v));
-  return a < 0 ? a + 2 * kPi : a;
-}
-
-Vec2 rotate(const Vec2& u, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
-  return {c * u.x() - s * u.y(), s * u.x() + c * u.y()};
-}
-
-double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
-  const Vec2 d = b - a;
-  const double len2 = d.squaredNorm();
-  const double t = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + t * d)).norm();
-}
-
-// Which side of the line a→b the point p is on: +1 left, -1 right, 0 within eps of the line.
-int side(const Vec2& a, const Vec2& b, const Vec2& p, double eps) {
-  const double len = (b - a).norm();
-  const double d = len > 0 ? orient(a, b, p) / len : 0.0;
-  return d > eps ? 1 : (d < -eps ? -1 : 0);
-}
-
-// p, known to be on the line a→b, lies between a and b (eps either way).
-bool within_segment(const Vec2& p, const Vec2& a, const Vec2& b, double eps) {
-  const Vec2 d = b - a;
-  const double len = d.norm();
-  return (p - a).dot(d) >= -eps * len && (p - b).dot(-d) >= -eps * len;
-}
-
-// Closed segments p1p2 and q1q2 cross or touch (within eps).
-bool segments_touch(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q2, double eps) {
-  const int s1 = side(p1, p2, q1, eps), s2 = side(p1, p2, q2, eps);
-  const int s3 = side(q1, q2, p1, eps), s4 = side(q1, q2, p2, eps);
-  if (s1 * s2 < 0 && s3 * s4 < 0) return true;
-  return (s1 == 0 && within_segment(q1, p1, p2, eps)) || (s2 == 0 && within_segment(q2, p1, p2, eps)) ||
-         (s3 == 0 && within_segment(p1, q1, q2, eps)) || (s4 == 0 && within_segment(p2, q1, q2, eps));
-}
-
-// p is inside the counter-clockwise triangle abc or on its sides (within eps).
-bool in_closed_triangle(const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& c, double eps) {
-  return side(a, b, p, eps) >= 0 && side(b, c, p, eps) >= 0 && side(c, a, p, eps) >= 0;
-}
-
-// Direction apex→p lies strictly inside the wedge swept counter-clockwise from apex→from to
-// apex→to.
-bool in_wedge(const Vec2& apex, const Vec2& from, const Vec2& to, const Vec2& p) {
-  const double opening = ccw_angle(from - apex, to - apex);
-  const double theta = ccw_angle(from - apex, p - apex);
-  return theta > kAngleEps && theta < opening - kAngleEps;
-}
 
 double signed_area(const Points2& loop) {
   double a = 0;
@@ -128,77 +72,6 @@ void check_input(const PolygonWithHoles& polygon, const AdvancingFrontOptions& o
     if (l > 0 && !(area < 0)) throw std::invalid_argument(name + " (a hole) must be clockwise");
   }
 }
-
-// Segments bucketed in a uniform grid of square cells, so that a step's checks look only
-// near the step instead of along the whole front.
-class SegmentGrid {
- public:
-  SegmentGrid() = default;
-  SegmentGrid(const Vec2& lo, const Vec2& hi, double cell)
-      : origin_(lo), cell_(cell),
-        nx_(1 + static_cast<int>((hi.x() - lo.x()) / cell)),
-        ny_(1 + static_cast<int>((hi.y() - lo.y()) / cell)),
-        cells_(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_)) {}
-
-  void insert(int id, const Vec2& p, const Vec2& q) {
-    for_cells_of(p, q, [&](std::vector<int>& c) { c.push_back(id); });
-  }
-  void erase(int id, const Vec2& p, const Vec2& q) {
-    for_cells_of(p, q, [&](std::vector<int>& c) {
-      const auto it = std::find(c.begin(), c.end(), id);
-      if (it != c.end()) {
-        *it = c.back();
-        c.pop_back();
-      }
-    });
-  }
-
-  // The segments in the cells that the box [lo, hi] overlaps, each once: a superset of those
-  // that come near the box.
-  std::vector<int> near(const Vec2& lo, const Vec2& hi) const {
-    ++stamp_now_;
-    std::vector<int> out;
-    for (int j = iy(lo.y()); j <= iy(hi.y()); ++j)
-      for (int i = ix(lo.x()); i <= ix(hi.x()); ++i)
-        for (int id : cells_[cell_index(i, j)]) {
-          if (stamp_.size() <= static_cast<std::size_t>(id)) stamp_.resize(2 * static_cast<std::size_t>(id) + 16, 0);
-          if (stamp_[id] == stamp_now_) continue;
-          stamp_[id] = stamp_now_;
-          out.push_back(id);
-        }
-    return out;
-  }
-
- private:
-  int ix(double x) const { return std::clamp(static_cast<int>(std::floor((x - origin_.x()) / cell_)), 0, nx_ - 1); }
-  int iy(double y) const { return std::clamp(static_cast<int>(std::floor((y - origin_.y()) / cell_)), 0, ny_ - 1); }
-  std::size_t cell_index(int i, int j) const { return static_cast<std::size_t>(j) * nx_ + i; }
-
-  // The cells the segment pq passes through (those of its bounding box that its line cuts;
-  // a little margin keeps segments along cell sides in both neighbours).
-  template <class F>
-  void for_cells_of(const Vec2& p, const Vec2& q, F f) {
-    const double pad = 1e-6 * cell_, len = (q - p).norm();
-    for (int j = iy(std::min(p.y(), q.y()) - pad); j <= iy(std::max(p.y(), q.y()) + pad); ++j)
-      for (int i = ix(std::min(p.x(), q.x()) - pad); i <= ix(std::max(p.x(), q.x()) + pad); ++i) {
-        const Vec2 c0 = origin_ + cell_ * Vec2(i, j);
-        int below = 0, above = 0;
-        for (const Vec2& corner : {c0, Vec2(c0 + Vec2(cell_, 0)), Vec2(c0 + Vec2(0, cell_)), Vec2(c0 + Vec2(cell_, cell_))}) {
-          const double d = len > 0 ? orient(p, q, corner) / len : 0.0;
-          below += d < -pad;
-          above += d > pad;
-        }
-        if (below < 4 && above < 4) f(cells_[cell_index(i, j)]);
-      }
-  }
-
-  Vec2 origin_ = Vec2::Zero();
-  double cell_ = 1;
-  int nx_ = 1, ny_ = 1;
-  std::vector<std::vector<int>> cells_;
-  mutable std::vector<unsigned> stamp_;
-  mutable unsigned stamp_now_ = 0;
-};
 
 // The front: closed chains of nodes bounding the part not yet triangulated, which lies on
 // their left. A mesh vertex may sit at several nodes (both sides of a hole's bridge, or a
@@ -777,151 +650,6 @@ class FrontMesher {
   long rule_steps_ = 0, rule_step_budget_ = 0, max_steps_ = 0;
 };
 
-// --- Delaunay flips ------------------------------------------------------------------------
-
-std::uint64_t directed_key(int u, int v) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(u)) << 32) | static_cast<std::uint32_t>(v);
-}
-std::uint64_t undirected_key(int u, int v) { return directed_key(std::min(u, v), std::max(u, v)); }
-
-// The polygon's edges: consecutive boundary vertices of each loop, ordered by (edge, t).
-std::unordered_set<std::uint64_t> polygon_edges(const PlanarMesh& mesh) {
-  std::vector<std::vector<std::pair<std::pair<int, double>, int>>> loops;
-  for (std::size_t v = 0; v < mesh.boundary_source.size(); ++v) {
-    const auto& s = mesh.boundary_source[v];
-    if (s.loop < 0) continue;
-    if (loops.size() <= static_cast<std::size_t>(s.loop)) loops.resize(static_cast<std::size_t>(s.loop) + 1);
-    loops[static_cast<std::size_t>(s.loop)].push_back({{s.edge, s.t}, static_cast<int>(v)});
-  }
-  std::unordered_set<std::uint64_t> edges;
-  for (auto& loop : loops) {
-    std::sort(loop.begin(), loop.end());
-    for (std::size_t i = 0; loop.size() > 1 && i < loop.size(); ++i)
-      edges.insert(undirected_key(loop[i].second, loop[(i + 1) % loop.size()].second));
-  }
-  return edges;
-}
-
-// The angle at w of triangle u v w.
-double angle_at(const Vec2& w, const Vec2& u, const Vec2& v) {
-  const Vec2 a = u - w, b = v - w;
-  return std::atan2(std::abs(cross(a, b)), a.dot(b));
-}
-
-// Lawson's flip algorithm on a triangle-adjacency structure: a stack of edges to examine,
-// each flip examining again the four edges around it.
-class Flipper {
- public:
-  explicit Flipper(PlanarMesh& mesh) : T_(mesh.triangles), V_(mesh.vertices), fixed_(polygon_edges(mesh)) {
-    build_adjacency();
-  }
-
-  void run() {
-    std::vector<Side> stack;
-    for (int t = 0; t < triangle_count(); ++t)
-      for (int k = 0; k < 3; ++k) stack.push_back({t, k, corner(t, k), corner(t, k + 1)});
-    const double n = static_cast<double>(triangle_count());
-    const double cap = 1000 + 200 * n + 0.5 * n * n;  // Lawson needs O(n²) flips at worst
-    double flips = 0;
-    while (!stack.empty()) {
-      const Side e = stack.back();
-      stack.pop_back();
-      if (corner(e.t, e.k) != e.u || corner(e.t, e.k + 1) != e.v) continue;  // moved by a flip since
-      if (!illegal(e.t, e.k)) continue;
-      flip(e.t, e.k, stack);
-      if (++flips > cap) throw std::runtime_error("make_delaunay: edge flips do not converge");
-    }
-  }
-
- private:
-  struct Side {  // side k of triangle t, from corner k (u) to corner k + 1 (v)
-    int t, k, u, v;
-  };
-
-  int triangle_count() const { return static_cast<int>(T_.rows()); }
-  int corner(int t, int k) const { return T_(t, k % 3); }
-  Vec2 point(int v) const { return V_.row(v).transpose(); }
-
-  // neighbour_[3t + k]: the triangle across side k of t, or -1 on the mesh's boundary.
-  void build_adjacency() {
-    struct Entry {
-      std::uint64_t key;
-      int t, k;
-    };
-    std::vector<Entry> sides;
-    for (int t = 0; t < triangle_count(); ++t)
-      for (int k = 0; k < 3; ++k) sides.push_back({undirected_key(corner(t, k), corner(t, k + 1)), t, k});
-    std::sort(sides.begin(), sides.end(), [](const Entry& a, const Entry& b) { return a.key < b.key; });
-    neighbour_.assign(sides.size(), -1);
-    for (std::size_t i = 0; i < sides.size();) {
-      std::size_t j = i;
-      while (j < sides.size() && sides[j].key == sides[i].key) ++j;
-      if (j - i > 2) throw std::invalid_argument("make_delaunay: an edge is shared by more than two triangles");
-      if (j - i == 2) {
-        neighbour_[3 * sides[i].t + sides[i].k] = sides[i + 1].t;
-        neighbour_[3 * sides[i + 1].t + sides[i + 1].k] = sides[i].t;
-      }
-      i = j;
-    }
-  }
-
-  // The side of triangle t that runs from u to v.
-  int side_of(int t, int u, int v) const {
-    for (int k = 0; k < 3; ++k)
-      if (corner(t, k) == u && corner(t, k + 1) == v) return k;
-    return -1;
-  }
-
-  // Side k of t is interior, not a polygon edge, and the angles opposite it sum to more than
-  // π (the local Delaunay test fails), with the two triangles forming a convex quad.
-  bool illegal(int t1, int k1) const {
-    const int t2 = neighbour_[3 * t1 + k1];
-    if (t2 < 0) return false;
-    const int u = corner(t1, k1), v = corner(t1, k1 + 1), w = corner(t1, k1 + 2);
-    const int k2 = side_of(t2, v, u);
-    if (k2 < 0) return false;  // inconsistently oriented neighbours: leave them
-    const int x = corner(t2, k2 + 2);
-    const Vec2 pu = point(u), pv = point(v), pw = point(w), px = point(x);
-    if (angle_at(pw, pu, pv) + angle_at(px, pu, pv) <= kPi + 1e-12) return false;
-    if (!(orient(pw, pu, px) > 0 && orient(px, pv, pw) > 0)) return false;
-    return !fixed_.count(undirected_key(u, v));
-  }
-
-  // Replaces u–v, shared by t1 = (u, v, w) and t2 = (v, u, x), with w–x: t1 = (w, u, x),
-  // t2 = (x, v, w); the triangles across the outer sides are relinked.
-  void flip(int t1, int k1, std::vector<Side>& stack) {
-    const int t2 = neighbour_[3 * t1 + k1];
-    const int u = corner(t1, k1), v = corner(t1, k1 + 1), w = corner(t1, k1 + 2);
-    const int k2 = side_of(t2, v, u);
-    const int x = corner(t2, k2 + 2);
-    const int across_vw = neighbour_[3 * t1 + (k1 + 1) % 3], across_wu = neighbour_[3 * t1 + (k1 + 2) % 3];
-    const int across_ux = neighbour_[3 * t2 + (k2 + 1) % 3], across_xv = neighbour_[3 * t2 + (k2 + 2) % 3];
-    T_.row(t1) << w, u, x;
-    T_.row(t2) << x, v, w;
-    set_neighbours(t1, {across_wu, across_ux, t2});
-    set_neighbours(t2, {across_xv, across_vw, t1});
-    relink(across_ux, t2, t1);
-    relink(across_vw, t1, t2);
-    stack.insert(stack.end(), {{t1, 0, w, u}, {t1, 1, u, x}, {t2, 0, x, v}, {t2, 1, v, w}});
-  }
-
-  void set_neighbours(int t, const std::array<int, 3>& n) {
-    for (int k = 0; k < 3; ++k) neighbour_[3 * t + k] = n[k];
-  }
-
-  // Triangle t, which bordered `from`, now borders `to` across the same side.
-  void relink(int t, int from, int to) {
-    if (t < 0) return;
-    for (int k = 0; k < 3; ++k)
-      if (neighbour_[3 * t + k] == from) neighbour_[3 * t + k] = to;
-  }
-
-  Triangles& T_;
-  const Points2& V_;
-  std::unordered_set<std::uint64_t> fixed_;
-  std::vector<int> neighbour_;
-};
-
 }  // namespace
 
 PlanarMesh advancing_front(const PolygonWithHoles& polygon, const AdvancingFrontOptions& options) {
@@ -930,7 +658,5 @@ PlanarMesh advancing_front(const PolygonWithHoles& polygon, const AdvancingFront
   if (options.delaunay_flips) make_delaunay(mesh);
   return mesh;
 }
-
-void make_delaunay(PlanarMesh& mesh) { Flipper(mesh).run(); }
 
 }  // namespace isolayer::fill

@@ -48,8 +48,7 @@ void write_fill(const std::filesystem::path& path, const std::vector<FilledLevel
     level.push_back(p.level);
     delta.push_back(p.delta);
     flattening.push_back(static_cast<std::int64_t>(p.patch.flattening));
-    for (const Eigen::Vector3d* v : {&p.patch.frame.centroid, &p.patch.frame.d1, &p.patch.frame.d2, &p.patch.frame.dp})
-      frames.insert(frames.end(), v->data(), v->data() + 3);
+    p.patch.frame.append_to(frames);
     const auto& m = p.patch.planar;
     for (Eigen::Index i = 0; i < m.vertices.rows(); ++i) {
       xy.insert(xy.end(), {m.vertices(i, 0), m.vertices(i, 1)});
@@ -107,8 +106,7 @@ std::vector<FilledLevelPatch> read_fill(const std::filesystem::path& path) {
     out[p].delta = delta[p];
     FilledPatch& f = out[p].patch;
     f.flattening = static_cast<Flattening>(flattening[p]);
-    Eigen::Vector3d* v[4] = {&f.frame.centroid, &f.frame.d1, &f.frame.d2, &f.frame.dp};
-    for (int j = 0; j < 4; ++j) *v[j] = Eigen::Map<const Eigen::Vector3d>(&frames[12 * p + 3 * static_cast<std::size_t>(j)]);
+    f.frame = PrincipalFrame::from(&frames[12 * p]);
     const auto v0 = v_off[p], nv = v_off[p + 1] - v0, f0 = f_off[p], nf = f_off[p + 1] - f0;
     f.planar.vertices = xy.middleRows(v0, nv);
     f.planar.triangles = faces.middleRows(f0, nf);

@@ -43,7 +43,9 @@ void run(const StageContext& ctx) {
       dps.push_back(p.frame.dp);
     }
   std::vector<std::string> errors(patches.size());
+  Progress progress("fill", static_cast<long>(patches.size()));
   tbb::parallel_for(std::size_t{0}, patches.size(), [&](std::size_t i) {
+    progress.step();
     try {
       patches[i].patch = fill::fill_patch(loops[i], dps[i], o);
     } catch (const std::exception& e) {

@@ -29,7 +29,9 @@ void run(const StageContext& ctx) {
   const double tolerance = ctx.params.number("outside_tolerance_mm");
   std::vector<harmonic::Layer> layers(patches.size());
   std::vector<std::string> errors(patches.size());
+  Progress progress("harmonic maps", static_cast<long>(patches.size()));
   tbb::parallel_for(std::size_t{0}, patches.size(), [&](std::size_t i) {
+    progress.step();
     try {
       const auto& p = patches[i];
       layers[i].level = p.level;
