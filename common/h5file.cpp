@@ -244,6 +244,7 @@ void Writer::commit(const Provenance& p) {
   attribute("", kAttrInputsHash, p.inputs_hash);
   attribute("", kAttrParamsHash, p.params_hash);
   attribute("", kAttrParams, p.params);
+  attribute("", kAttrBuild, p.build);
   attribute("", kAttrCreated, iso_time_now());
   attribute("", kAttrContentHash, hex64(hash_text(content)));
   check(H5Fclose(impl_->file), "close " + impl_->temp_path.string());
@@ -416,6 +417,7 @@ Provenance Reader::provenance() const {
   p.inputs_hash = string_attribute("", kAttrInputsHash).value_or("");
   p.params_hash = string_attribute("", kAttrParamsHash).value_or("");
   p.params = string_attribute("", kAttrParams).value_or("");
+  p.build = string_attribute("", kAttrBuild).value_or("");
   return p;
 }
 

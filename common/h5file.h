@@ -43,6 +43,7 @@ struct Provenance {
   std::string inputs_hash;  // hash of the inputs (see inputs_hash() in provenance.h)
   std::string params_hash;  // hash of the canonical parameter text
   std::string params;       // the canonical parameter text itself, one "key = value" a line
+  std::string build;        // hash of the executable that made the file (code changes make it stale)
 };
 
 // Root attributes every artefact carries.
@@ -54,6 +55,7 @@ inline constexpr const char* kAttrParamsHash = "params_hash";
 inline constexpr const char* kAttrParams = "params";
 inline constexpr const char* kAttrCreated = "created";
 inline constexpr const char* kAttrContentHash = "content_hash";
+inline constexpr const char* kAttrBuild = "tool_build";
 
 // Row-major Eigen matrices map onto HDF5's (rows, cols) layout without copying.
 template <class T>

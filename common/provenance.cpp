@@ -22,10 +22,14 @@ std::string inputs_hash(const std::vector<std::filesystem::path>& inputs) {
   return hex64(hash_text(all));
 }
 
-std::string params_text(const Params& process, const Params& stage) { return process.canonical() + stage.canonical(); }
+std::string params_text(const Params& process, const Params& stage, const std::vector<Params>& also) {
+  std::string text = process.canonical() + stage.canonical();
+  for (const Params& p : also) text += p.canonical();
+  return text;
+}
 
-std::string params_hash(const Params& process, const Params& stage) {
-  return hex64(hash_text(params_text(process, stage)));
+std::string params_hash(const Params& process, const Params& stage, const std::vector<Params>& also) {
+  return hex64(hash_text(params_text(process, stage, also)));
 }
 
 }  // namespace isolayer

@@ -14,8 +14,10 @@ namespace isolayer {
 std::string input_identity(const std::filesystem::path& input);
 std::string inputs_hash(const std::vector<std::filesystem::path>& inputs);
 
-// The hash of the parameters in force for a stage: the shared [process] section and its own.
-std::string params_hash(const Params& process, const Params& stage);
-std::string params_text(const Params& process, const Params& stage);
+// The hash of the parameters in force for a stage: the shared [process] section, its own,
+// and any other stage's section it reads too (the slice stage rebuilds layers with the
+// fill stage's parameters).
+std::string params_hash(const Params& process, const Params& stage, const std::vector<Params>& also = {});
+std::string params_text(const Params& process, const Params& stage, const std::vector<Params>& also = {});
 
 }  // namespace isolayer

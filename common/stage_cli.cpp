@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "error.h"
+#include "hash.h"
 #include "log.h"
 #include "process_params.h"
 #include "provenance.h"
@@ -18,9 +19,17 @@ h5::Provenance StageContext::provenance() const {
   h5::Provenance p;
   p.stage = stage;
   p.inputs_hash = inputs_hash(inputs);
-  p.params_hash = params_hash(process, params);
-  p.params = params_text(process, params);
+  std::vector<Params> other;
+  for (const auto& [name, values] : also) other.push_back(values);
+  p.params_hash = params_hash(process, params, other);
+  p.params = params_text(process, params, other);
+  p.build = build_id();
   return p;
+}
+
+std::string build_id() {
+  static const std::string id = hex64(hash_file("/proc/self/exe"));
+  return id;
 }
 
 namespace {
@@ -73,9 +82,11 @@ int stage_main(int argc, char** argv, const StageProgram& program) {
     ctx.stage = program.name;
     ctx.process = resolve_process_params(config);
     ctx.params = resolve_params(config, program.name, program.params);
+    for (const auto& [name, specs] : program.also_reads) ctx.also[name] = resolve_params(config, name, specs);
     if (check_only) {
       nlohmann::json j;
-      j["params_hash"] = params_hash(ctx.process, ctx.params);
+      j["params_hash"] = ctx.provenance().params_hash;
+      j["build"] = build_id();
       j["params"] = params_json(ctx.params);
       j["process"] = params_json(ctx.process);
       std::cout << j.dump() << "\n";

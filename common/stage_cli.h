@@ -8,6 +8,7 @@
 // {"params_hash": ..., "params": {...}} on stdout, for the runner.
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@ struct StageContext {
   std::filesystem::path output;
   Params process;  // [process]
   Params params;   // [<stage>]
+  std::map<std::string, Params> also;  // other stages' sections this stage reads
   // Provenance for the output: stage, inputs hash, parameter hash and text.
   h5::Provenance provenance() const;
 };
@@ -32,8 +34,13 @@ struct StageProgram {
   std::vector<std::string> input_names;  // {"MESH"}: the positional inputs, in order
   std::vector<ParamSpec> params;         // the [<stage>] section
   std::function<void(const StageContext&)> run;
+  // Other stages' sections this stage also reads (name, specs); part of its parameter hash.
+  std::vector<std::pair<std::string, std::vector<ParamSpec>>> also_reads = {};
 };
 
 int stage_main(int argc, char** argv, const StageProgram& program);
+
+// The hash of the running executable: outputs made by another build are stale.
+std::string build_id();
 
 }  // namespace isolayer

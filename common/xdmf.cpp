@@ -38,7 +38,7 @@ void write_sidecar(const std::filesystem::path& artefact, const std::vector<Grid
       x << "      <Attribute Name=\"" << a.name << "\" AttributeType=\"" << (a.components == 3 ? "Vector" : "Scalar")
         << "\" Center=\"" << (a.per_cell ? "Cell" : "Node") << "\">\n";
       const std::string dims = a.components == 1 ? std::to_string(a.count) : std::to_string(a.count) + " 3";
-      x << item(file, a.dataset, dims, a.dataset.find("level") != std::string::npos ? "Int" : "Float") << "      </Attribute>\n";
+      x << item(file, a.dataset, dims, a.integer ? "Int" : "Float") << "      </Attribute>\n";
     }
     x << "    </Grid>\n";
   }

@@ -14,6 +14,7 @@ struct Attribute {
   bool per_cell = false;  // per element instead of per point
   int components = 1;     // 1 (scalar) or 3 (vector)
   std::uint64_t count = 0;
+  bool integer = false;   // int64 data (flags, counts)
 };
 
 struct Grid {

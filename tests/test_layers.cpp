@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.h"
+#include "embedded.h"
 #include "clip_to_solid.h"
 #include "contours.h"
 #include "field.h"
@@ -212,8 +213,17 @@ TEST(Layers, ArtefactsRoundTripAndConformToTheirSchemas) {
 // and the counts of non-simple projections and clipped layers on record.
 class CurvedLayersOnModels : public ::testing::TestWithParam<const char*> {};
 TEST_P(CurvedLayersOnModels, AllLevelsAreProcessed) {
-  const auto out = test::temp_dir("model") / "out";
-  const auto r = test::run_program("isolayer", {"run", test::model(GetParam()).string(), "-o", out.string(), "-q"});
+  // The pipeline up to the harmonic stage (the slice stage has its own tests).
+  const auto dir = test::temp_dir("model");
+  std::string pipeline(embedded::text("default.toml"));
+  const auto slice_line = pipeline.find("  { name = \"slice\"");
+  ASSERT_NE(slice_line, std::string::npos);
+  pipeline.erase(slice_line, pipeline.find('\n', slice_line) + 1 - slice_line);
+  pipeline.erase(pipeline.find("[slice]"));
+  test::write_text(dir / "layers.toml", pipeline);
+  const auto out = dir / "out";
+  const auto r = test::run_program("isolayer", {"run", test::model(GetParam()).string(), "-o", out.string(), "-q", "-c",
+                                                (dir / "layers.toml").string()});
   ASSERT_EQ(r.status, 0) << r.err;
   const auto report = nlohmann::json::parse(test::read_text(out / "report.json"));
   EXPECT_EQ(report["fill"]["patches"], report["contours"]["patches"]);

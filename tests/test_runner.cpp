@@ -22,8 +22,11 @@ namespace {
 
 const std::string kEpoch = "SOURCE_DATE_EPOCH=1700000000";
 
+// The embedded demo part: small, with a real overhang, every stage runs on it in seconds.
+std::string demo_part() { return std::string(ISOLAYER_SOURCE_DIR) + "/data/demo/mushroom.stl"; }
+
 test::Run run(const std::filesystem::path& out, std::vector<std::string> extra = {}) {
-  std::vector<std::string> args = {"run", test::model("mushroom.obj").string(), "-o", out.string()};
+  std::vector<std::string> args = {"run", demo_part(), "-o", out.string()};
   args.insert(args.end(), extra.begin(), extra.end());
   return test::run_program("isolayer", args, {kEpoch});
 }
@@ -31,7 +34,7 @@ test::Run run(const std::filesystem::path& out, std::vector<std::string> extra =
 // Starts the runner, kills it with SIGKILL after `delay`, waits for it.
 void run_and_kill(const std::filesystem::path& out, std::chrono::milliseconds delay) {
   const std::string bin = std::string(ISOLAYER_BIN_DIR) + "/isolayer";
-  std::vector<std::string> args = {bin, "run", test::model("mushroom.obj").string(), "-o", out.string(), "-q"};
+  std::vector<std::string> args = {bin, "run", demo_part(), "-o", out.string(), "-q"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -52,12 +55,15 @@ TEST(Runner, RunsThenResumesWithoutRedoingWork) {
   ASSERT_EQ(first.status, 0) << first.err;
   EXPECT_EQ(test::files_in(out),
             (std::vector<std::string>{"contours.h5", "contours.xmf", "field.h5", "field.xmf", "fill.h5", "fill.xmf",
-                                      "harmonic.h5", "harmonic.xmf", "report.json"}));
+                                      "harmonic.h5", "harmonic.xmf", "report.json", "slice.h5", "slice.xmf"}));
   const auto report = nlohmann::json::parse(test::read_text(out / "report.json"));
-  EXPECT_EQ(report["model"]["file"], "mushroom.obj");
+  EXPECT_EQ(report["model"]["file"], "mushroom.stl");
   EXPECT_EQ(report["model"]["genus"], 0);
   EXPECT_GT(report["model"]["volume_mm3"].get<double>(), 0);
-  EXPECT_NEAR(report["model"]["height_mm"].get<double>(), 32.0, 0.01);
+  EXPECT_NEAR(report["model"]["height_mm"].get<double>(), 19.0, 0.01);
+  EXPECT_EQ(report["layers"]["intersections"], 0);
+  EXPECT_TRUE(report["ht"]["curved"].contains("fraction_above"));
+  EXPECT_TRUE(report["ht"]["planar"].contains("layer_count"));
   EXPECT_EQ(report["params"]["process"]["tau0_mm"], 0.5);
   EXPECT_EQ(report["params"]["field"]["method"], "heat");
   EXPECT_TRUE(report["timing_s"].contains("field"));
@@ -97,8 +103,8 @@ TEST(Runner, KilledAtAnyMomentThenRestartedGivesIdenticalOutput) {
   const auto clean = test::temp_dir("clean") / "out";
   ASSERT_EQ(run(clean).status, 0);
   const auto artefacts = test::files_in(clean);
-  // Moments spread over the whole run (about a second for this part on two cores).
-  for (int ms : {0, 5, 20, 50, 100, 180, 260, 350, 450, 600, 800, 1000}) {
+  // Moments spread over the whole run (about four seconds for the demo part on two cores).
+  for (int ms : {0, 10, 40, 100, 200, 350, 500, 800, 1200, 1800, 2500, 3300}) {
     const auto out = test::temp_dir("killed") / "out";
     run_and_kill(out, std::chrono::milliseconds(ms));
     const auto resumed = run(out);
@@ -143,7 +149,7 @@ TEST(Runner, XdmfSidecarsPointAtDatasetsOfTheirShape) {
   const auto out = test::temp_dir("xdmf") / "out";
   ASSERT_EQ(run(out).status, 0);
   int items = 0;
-  for (const char* stage : {"field", "contours", "fill", "harmonic"}) {
+  for (const char* stage : {"field", "contours", "fill", "harmonic", "slice"}) {
     const auto xmf = out / (std::string(stage) + ".xmf");
     ASSERT_TRUE(std::filesystem::exists(xmf)) << xmf;
     const std::string text = test::read_text(xmf);

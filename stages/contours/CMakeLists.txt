@@ -1,5 +1,5 @@
 # The contours stage: algorithm library (also called by slice), artefact I/O, thin main.
-add_library(isolayer_contours STATIC iso_contour.cpp patches.cpp level_choice.cpp contours.cpp)
+add_library(isolayer_contours STATIC iso_contour.cpp patches.cpp level_choice.cpp contours.cpp contours_params.cpp)
 target_include_directories(isolayer_contours PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isolayer_contours PUBLIC isolayer_common)
 

@@ -62,7 +62,7 @@ void write_field(const std::filesystem::path& path, const FieldResult& f, const 
   xdmf::write_sidecar(path, {{"part", "Triangle", "mesh/faces", nf, 3, "mesh/vertices", nv, 3,
                               {{"delta", "field/delta", false, 1, nv},
                                {"normal", "mesh/vertex_normals", false, 3, nv},
-                               {"base", "base/face_is_base", true, 1, nf}}}});
+                               {"base", "base/face_is_base", true, 1, nf, true}}}});
   w.commit(provenance);
 }
 

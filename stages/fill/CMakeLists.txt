@@ -1,5 +1,5 @@
 # The fill stage: algorithm library (also called by slice), artefact I/O, thin main.
-add_library(isolayer_fill STATIC spline.cpp flatten.cpp advancing_front.cpp delaunay_flips.cpp delaunay_refinement.cpp fill.cpp)
+add_library(isolayer_fill STATIC spline.cpp flatten.cpp advancing_front.cpp delaunay_flips.cpp delaunay_refinement.cpp fill.cpp fill_params.cpp)
 target_include_directories(isolayer_fill PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isolayer_fill PUBLIC isolayer_common PRIVATE CGAL::CGAL)
 

@@ -81,7 +81,7 @@ void write_fill(const std::filesystem::path& path, const std::vector<FilledLevel
   w.write("view/vertex_delta", vertex_delta, "level δ of each vertex's patch (for viewers)", "mm");
   w.attribute("", "report", fill_report(patches).dump());
   xdmf::write_sidecar(path, {{"planar layers (lifted to 3D)", "Triangle", "view/faces", nf, 3, "mesh2d/position3d", nv, 3,
-                              {{"delta", "view/vertex_delta", false, 1, nv}, {"on_boundary", "mesh2d/on_boundary", false, 1, nv}}},
+                              {{"delta", "view/vertex_delta", false, 1, nv}, {"on_boundary", "mesh2d/on_boundary", false, 1, nv, true}}},
                              {"planar layers (2D)", "Triangle", "view/faces", nf, 3, "mesh2d/vertices/data", nv, 2,
                               {{"delta", "view/vertex_delta", false, 1, nv}}}});
   w.commit(prov);

@@ -6,6 +6,7 @@
 #include "error.h"
 #include "fill.h"
 #include "fill_io.h"
+#include "fill_params.h"
 #include "log.h"
 #include "stage_cli.h"
 
@@ -13,23 +14,8 @@ using namespace isolayer;
 
 namespace {
 
-std::vector<ParamSpec> fill_params() {
-  return {
-      optional_number_param("edge_mm", 0.0, 100.0, "mm", "target edge length of layer meshes (default: process.step_over_mm)"),
-      number_param("chordal_error_mm", 0.05, 0.0, 10.0, "mm", "ε0: largest distance between a loop's spline and its chords", true),
-      choice_param("triangulation", "delaunay", {"delaunay", "advancing_front"},
-                   "CGAL Delaunay refinement (quality bound), or the paper's advancing front (Fig. 9) with Delaunay flips"),
-  };
-}
-
 void run(const StageContext& ctx) {
-  fill::FillOptions o;
-  const auto edge = ctx.params.optional_number("edge_mm");
-  if (edge && !(*edge > 0)) throw InputError("fill.edge_mm must be positive (or \"none\")");
-  o.target_edge = edge.value_or(ctx.process.number("step_over_mm"));
-  o.max_chordal_error = ctx.params.number("chordal_error_mm");
-  o.method = ctx.params.choice("triangulation") == "delaunay" ? fill::TriangulationMethod::DelaunayRefinement
-                                                              : fill::TriangulationMethod::AdvancingFront;
+  const fill::FillOptions o = fill::options_from(ctx.params, ctx.process);
   const auto levels = contours::read_contours(ctx.inputs.at(0));
   std::vector<fill::FilledLevelPatch> patches;
   std::vector<std::vector<Points3>> loops;
@@ -70,5 +56,5 @@ void run(const StageContext& ctx) {
 int main(int argc, char** argv) {
   return stage_main(argc, argv,
                     {"fill", "Resample each layer patch's loops, flatten them (Eq. 6) and triangulate the plane region",
-                     {"CONTOURS.h5"}, fill_params(), run});
+                     {"CONTOURS.h5"}, fill::param_specs(), run});
 }

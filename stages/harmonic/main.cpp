@@ -7,20 +7,13 @@
 #include "fill_io.h"
 #include "harmonic.h"
 #include "harmonic_io.h"
+#include "harmonic_params.h"
 #include "log.h"
 #include "stage_cli.h"
 
 using namespace isolayer;
 
 namespace {
-
-std::vector<ParamSpec> harmonic_params() {
-  return {
-      number_param("outside_tolerance_mm", 0.1, 0.0, 10.0, "mm",
-                   "an interior layer vertex farther than this outside the part makes the layer be clipped to it "
-                   "(the contour and its spline lie within the mesh's faceting of the surface)"),
-  };
-}
 
 void run(const StageContext& ctx) {
   const auto patches = fill::read_fill(ctx.inputs.at(0));
@@ -62,5 +55,5 @@ void run(const StageContext& ctx) {
 int main(int argc, char** argv) {
   return stage_main(argc, argv,
                     {"harmonic", "Map each planar layer mesh onto its contour by the harmonic map (Eq. 7-9)",
-                     {"FILL.h5", "FIELD.h5"}, harmonic_params(), run});
+                     {"FILL.h5", "FIELD.h5"}, harmonic::param_specs(), run});
 }

@@ -25,6 +25,7 @@ struct PlannedStage {
   std::filesystem::path output;
   std::vector<std::filesystem::path> inputs;
   std::string params_hash;
+  std::string build;       // hash of the stage's executable
   nlohmann::json params;   // this stage's section, resolved
   nlohmann::json process;  // [process], resolved
 };
@@ -66,6 +67,7 @@ std::vector<PlannedStage> plan(const RunOptions& o, const PipelineConfig& config
                                std::to_string(r.exit_status));
     const auto j = nlohmann::json::parse(r.out);
     p.params_hash = j.at("params_hash").get<std::string>();
+    p.build = j.at("build").get<std::string>();
     p.params = j.at("params");
     p.process = j.at("process");
     planned.push_back(std::move(p));
@@ -91,7 +93,8 @@ std::string seconds_text(double s) {
 }  // namespace
 
 std::optional<std::string> stale_reason(const std::filesystem::path& output, const std::string& stage,
-                                        const std::string& params_hash, const std::vector<std::filesystem::path>& inputs) {
+                                        const std::string& params_hash, const std::string& build,
+                                        const std::vector<std::filesystem::path>& inputs) {
   std::error_code ec;
   if (!std::filesystem::exists(output, ec)) return "no output yet";
   try {
@@ -108,6 +111,7 @@ std::optional<std::string> stale_reason(const std::filesystem::path& output, con
     const h5::Provenance p = r.provenance();
     if (p.stage != stage) return "made by stage " + p.stage;
     if (r.string_attribute("", h5::kAttrToolVersion).value_or("") != kToolVersion) return "made by another version";
+    if (p.build != build) return "made by another build";
     if (p.params_hash != params_hash) return "parameters changed";
     if (p.inputs_hash != inputs_hash(inputs)) return "inputs changed";
   } catch (const InputError& e) {
@@ -154,7 +158,7 @@ int run_pipeline(const RunOptions& o) {
         if (std::filesystem::exists(s.output, ec)) merge_report(report, report_fragment(s.output));
         continue;
       }
-      const auto reason = stale_reason(s.output, name, s.params_hash, s.inputs);
+      const auto reason = stale_reason(s.output, name, s.params_hash, s.build, s.inputs);
       if (!reason && !forcing) {
         log_line(name + ": up to date");
       } else {

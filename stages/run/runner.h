@@ -24,7 +24,8 @@ struct RunOptions {
 
 // Why an existing output cannot be reused, or nullopt when it is up to date.
 std::optional<std::string> stale_reason(const std::filesystem::path& output, const std::string& stage,
-                                        const std::string& params_hash, const std::vector<std::filesystem::path>& inputs);
+                                        const std::string& params_hash, const std::string& build,
+                                        const std::vector<std::filesystem::path>& inputs);
 
 // Returns the exit status for the command line.
 int run_pipeline(const RunOptions& options);

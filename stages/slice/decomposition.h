@@ -1,0 +1,58 @@
+#pragma once
+// Section 2.3's procedure Curved_Layer_Decomposition: from the base upwards, each next level
+// from Eq. 10, its layer built through the contours, fill and harmonic libraries, its true
+// minimum thickness measured against everything printed so far (an OpenVDB grid that grows
+// layer by layer), and the interval rectified by Eq. 11 while the thickness is below τ_l or
+// the layer dips into printed material (Fig. 11).
+#include <vector>
+
+#include "clip_to_solid.h"
+#include "contours.h"
+#include "field.h"
+#include "fill.h"
+#include "printed_part.h"
+
+namespace isolayer::slice {
+
+struct DecompositionOptions {
+  contours::LevelChoiceOptions choice;  // Eq. 10
+  fill::FillOptions fill;
+  double tau_min = 0.3;   // τ_l
+  double tau_max = 1.0;   // τ_u: thicker than this needs sub-layer passes (Fig. 18)
+  int max_rectifications = 6;
+  double outside_tolerance = 0.1;  // layer vertices farther outside the part are clipped
+  PrintedPartOptions grid;
+  // Planar mode (the baseline of Fig. 27): the field is the height and every interval is
+  // this, with no Eq. 10 or Eq. 11. 0: curved mode.
+  double fixed_interval = 0;
+};
+
+struct LayerPatch {
+  int order = 0;        // print order position; patches of one level share it (Step 3)
+  double delta = 0;     // the level
+  Eigen::Vector3d growth = Eigen::Vector3d::UnitZ();  // d_p of the patch
+  TriangleMesh mesh;
+  std::vector<bool> on_boundary;
+  Eigen::VectorXd thickness;   // per vertex: signed distance to what was printed before
+  std::vector<int> passes;     // per vertex: ceil(τ / τ_u) where τ > τ_u, else 1
+  Eigen::VectorXd ht;          // per boundary vertex, in mesh order: δ_H / mean thickness (Eq. 1)
+  bool clipped = false;
+};
+
+struct LevelRecord {
+  double delta = 0, interval = 0, min_thickness = 0;
+  int rectifications = 0;  // Eq. 11 rebuilds this level took
+  bool intersected = false;  // the first build dipped into printed material
+};
+
+struct Decomposition {
+  std::vector<LayerPatch> patches;
+  std::vector<LevelRecord> levels;
+  std::size_t intersections = 0;  // final layers with a vertex below printed material
+  std::size_t dropped_top_levels = 0;  // a last level thinner than τ_l everywhere, not kept
+};
+
+Decomposition decompose(const field::FieldResult& field, const harmonic::SolidClipper& solid,
+                        const DecompositionOptions& options);
+
+}  // namespace isolayer::slice

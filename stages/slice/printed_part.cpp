@@ -1,0 +1,421 @@
+// The printed part as an incrementally grown narrow-band distance grid (Section 2.3).
+//
+// Data kept:
+//  - every triangle ever added (three corners, in mm), its growth normal and its surface, in
+//    one global list; a triangle's global index is its position in that list;
+//  - per surface, which triangles share each vertex (for the local refinement below);
+//  - `dist`: an openvdb::FloatGrid of the unsigned distance (mm) from each voxel centre to
+//    the nearest printed triangle, active in a narrow band of `band_voxels` voxels;
+//  - `index`: an openvdb::Int32Grid, same topology, with the global index of that triangle.
+//
+// add_surface() voxelizes only the new surface (openvdb::tools::meshToVolume, unsigned, with
+// its closest-polygon grid) and merges it voxel by voxel into the accumulated grids: the
+// smaller distance wins, a tie goes to the smaller triangle index. Nothing is ever rebuilt.
+//
+// exact_distance(p):
+//  1. gathers the closest-triangle indices of the voxel containing p and its 26 neighbours
+//     and evaluates the exact point-triangle distance to each (Ericson, Real-Time Collision
+//     Detection, 5.1.5);
+//  2. refines locally: from the best candidate of each surface present, it moves to the
+//     closest triangle among those sharing a vertex with the current one, while that is
+//     strictly closer (a descent over the surface's vertex adjacency).
+// Step 1 alone is what the grid offers: each of the 27 voxel centres c stores the triangle
+// closest to c, and the triangle T closest to p is found whenever T is also closest to one
+// of these centres. That fails where T's Voronoi region is too thin to hold any of the 27
+// centres near p: triangles much smaller than a voxel, typically fans of slivers around a
+// pole or a cone apex (the test's spherical cap: errors up to 0.05 mm with 0.15 mm voxels).
+// Step 2 repairs these cases: the descent stops only at a triangle whose closest point is a
+// local minimum of the distance from p over the surface, which is the global one as long as
+// p is nearer to the surface than its local feature size. What can still be missed: a
+// surface none of whose triangles is closest to any of the 27 centres (two surfaces almost
+// equidistant from p within a voxel), and meshes whose triangles do not share vertex indices
+// (no adjacency, step 1 only). In both cases the error is bounded by 2|p - c0| <= sqrt(3)
+// voxels, c0 the centre of p's voxel. meshToVolume's own index grid is made by propagating
+// indices from neighbouring voxels beyond the first one or two voxels from the surface, so
+// the same caveats apply there; step 2 covers that as well.
+#include "printed_part.h"
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Interpolation.h>
+#include <openvdb/tools/MeshToVolume.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace isolayer::slice {
+
+namespace {
+
+using openvdb::Coord;
+using openvdb::FloatGrid;
+using openvdb::FloatTree;
+using openvdb::Int32Grid;
+using openvdb::Int32Tree;
+using Vec3 = Eigen::Vector3d;
+
+const openvdb::Int32 kNoIndex = openvdb::Int32(openvdb::util::INVALID_IDX);
+
+struct StoredTriangle {
+  Vec3 a, b, c;
+  Vec3 normal;                        // growth side
+  std::array<std::uint32_t, 3> vertex;  // global vertex ids (into vertex_faces_begin)
+  std::uint32_t surface;              // which add_surface() call
+};
+
+// A triangle evaluated for a query: squared distance, global index, closest point.
+struct Hit {
+  double d2 = std::numeric_limits<double>::infinity();
+  openvdb::Int32 index = std::numeric_limits<openvdb::Int32>::max();
+  Vec3 point = Vec3::Zero();
+  // The order that decides the answer: distance first, then the smaller index.
+  bool better_than(const Hit& o) const { return d2 < o.d2 || (d2 == o.d2 && index < o.index); }
+};
+
+// Closest point to p on the segment [a, b].
+Vec3 closest_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  if (!(len2 > 0)) return a;
+  const double t = std::clamp((p - a).dot(ab) / len2, 0.0, 1.0);
+  return a + t * ab;
+}
+
+// Closest point to p on triangle abc: Ericson's Voronoi-region method. Degenerate
+// triangles (zero area or repeated corners) fall back to the closest of the three edges.
+Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;  // vertex region a
+
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;  // vertex region b
+
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;  // vertex region c
+
+  const double vc = d1 * d4 - d3 * d2;
+  const double vb = d5 * d2 - d1 * d6;
+  const double va = d3 * d6 - d5 * d4;
+  const double sum = va + vb + vc;  // = |ab x ac|^2 >= 0
+  const double area_scale = ab.squaredNorm() * ac.squaredNorm();
+  if (!(sum > 1e-24 * area_scale) || !std::isfinite(sum)) {
+    // Degenerate: the triangle is a segment (or a point).
+    const Vec3 q[3] = {closest_on_segment(p, a, b), closest_on_segment(p, b, c),
+                       closest_on_segment(p, c, a)};
+    int best = 0;
+    double best_d = (p - q[0]).squaredNorm();
+    for (int i = 1; i < 3; ++i) {
+      const double d = (p - q[i]).squaredNorm();
+      if (d < best_d) best_d = d, best = i;
+    }
+    return q[best];
+  }
+
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;  // edge ab
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;  // edge ac
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {                    // edge bc
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return b + w * (c - b);
+  }
+  const double denom = 1.0 / sum;  // interior
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// meshToVolume's view of one surface: corners already in index space.
+struct SurfaceAdapter {
+  const std::vector<openvdb::Vec3d>* points;
+  const Faces* faces;
+  std::size_t polygonCount() const { return std::size_t(faces->rows()); }
+  std::size_t pointCount() const { return points->size(); }
+  std::size_t vertexCount(std::size_t) const { return 3; }
+  void getIndexSpacePoint(std::size_t n, std::size_t v, openvdb::Vec3d& pos) const {
+    pos = (*points)[std::size_t((*faces)(Eigen::Index(n), Eigen::Index(v)))];
+  }
+};
+
+void initialize_openvdb() {
+  static std::once_flag once;
+  std::call_once(once, [] { openvdb::initialize(); });
+}
+
+}  // namespace
+
+struct PrintedPart::Impl {
+  PrintedPartOptions options;
+  int band_voxels = 0;
+  float background = 0;  // band_voxels * voxel_size: meshToVolume's exterior background
+  openvdb::math::Transform::Ptr transform;
+  FloatGrid::Ptr dist;
+  Int32Grid::Ptr index;
+  std::vector<StoredTriangle> triangles;
+  // Vertex -> triangles of its surface, as one CSR over all surfaces' vertices.
+  std::vector<std::uint32_t> vertex_faces_begin{0};
+  std::vector<openvdb::Int32> vertex_faces;
+  std::uint32_t surfaces = 0;
+
+  Hit evaluate(const Vec3& p, openvdb::Int32 t) const;
+  Hit descend(const Vec3& p, Hit from) const;
+  Thickness exact(const Vec3& p) const;
+  void merge(const FloatTree& new_dist, const Int32Tree& new_index);
+};
+
+PrintedPart::PrintedPart(const PrintedPartOptions& options) : impl_(std::make_unique<Impl>()) {
+  if (!(options.voxel_size > 0) || !std::isfinite(options.voxel_size))
+    throw std::invalid_argument("PrintedPart: voxel_size must be positive, got " +
+                                std::to_string(options.voxel_size));
+  if (!(options.band > 0) || !std::isfinite(options.band))
+    throw std::invalid_argument("PrintedPart: band must be positive, got " +
+                                std::to_string(options.band));
+  initialize_openvdb();
+  Impl& m = *impl_;
+  m.options = options;
+  // The small tolerance keeps e.g. band = 2.0, voxel = 0.1 at 20 voxels, not 21.
+  m.band_voxels = std::max(1, int(std::ceil(options.band / options.voxel_size - 1e-9)));
+  m.background = float(m.band_voxels * options.voxel_size);
+  m.transform = openvdb::math::Transform::createLinearTransform(options.voxel_size);
+  m.dist = FloatGrid::create(m.background);
+  m.dist->setTransform(m.transform->copy());
+  m.dist->setGridClass(openvdb::GRID_UNKNOWN);
+  m.index = Int32Grid::create(kNoIndex);
+  m.index->setTransform(m.transform->copy());
+}
+
+PrintedPart::~PrintedPart() = default;
+
+void PrintedPart::add_surface(const TriangleMesh& surface, const Points3& growth_normals) {
+  Impl& m = *impl_;
+  const Eigen::Index nf = surface.F.rows(), nv = surface.V.rows();
+  if (growth_normals.rows() != nf)
+    throw std::invalid_argument("PrintedPart::add_surface: " + std::to_string(nf) +
+                                " faces but " + std::to_string(growth_normals.rows()) +
+                                " growth normals");
+  if (nf == 0) return;
+  for (Eigen::Index f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k)
+      if (surface.F(f, k) < 0 || surface.F(f, k) >= nv)
+        throw std::invalid_argument("PrintedPart::add_surface: face " + std::to_string(f) +
+                                    " refers to vertex " + std::to_string(surface.F(f, k)) +
+                                    " of " + std::to_string(nv));
+  if (!surface.V.allFinite() || !growth_normals.allFinite())
+    throw std::invalid_argument("PrintedPart::add_surface: non-finite vertex or normal");
+  const std::size_t offset = m.triangles.size();
+  const std::size_t vertex_offset = m.vertex_faces_begin.size() - 1;
+  if (offset + std::size_t(nf) >= std::size_t(std::numeric_limits<openvdb::Int32>::max()) ||
+      vertex_offset + std::size_t(nv) >= std::size_t(std::numeric_limits<std::uint32_t>::max()))
+    throw std::length_error("PrintedPart::add_surface: too many triangles for Int32 indices");
+
+  // Store the triangles with their global indices offset..offset+nf-1.
+  m.triangles.reserve(offset + std::size_t(nf));
+  for (Eigen::Index f = 0; f < nf; ++f) {
+    StoredTriangle t;
+    t.a = surface.V.row(surface.F(f, 0)).transpose();
+    t.b = surface.V.row(surface.F(f, 1)).transpose();
+    t.c = surface.V.row(surface.F(f, 2)).transpose();
+    t.normal = growth_normals.row(f).transpose();
+    for (int k = 0; k < 3; ++k) t.vertex[std::size_t(k)] = std::uint32_t(vertex_offset + std::size_t(surface.F(f, k)));
+    t.surface = m.surfaces;
+    m.triangles.push_back(t);
+  }
+  ++m.surfaces;
+  // Vertex -> faces for this surface's vertices, appended to the CSR.
+  {
+    std::vector<std::uint32_t> count(std::size_t(nv) + 1, 0);
+    for (Eigen::Index f = 0; f < nf; ++f)
+      for (int k = 0; k < 3; ++k) ++count[std::size_t(surface.F(f, k)) + 1];
+    const std::uint32_t base = std::uint32_t(m.vertex_faces.size());
+    for (Eigen::Index v = 0; v < nv; ++v) count[std::size_t(v) + 1] += count[std::size_t(v)];
+    m.vertex_faces.resize(m.vertex_faces.size() + 3 * std::size_t(nf));
+    std::vector<std::uint32_t> fill(count.begin(), count.end() - 1);
+    for (Eigen::Index f = 0; f < nf; ++f)  // ascending face order within each vertex
+      for (int k = 0; k < 3; ++k)
+        m.vertex_faces[base + fill[std::size_t(surface.F(f, k))]++] =
+            openvdb::Int32(offset + std::size_t(f));
+    for (Eigen::Index v = 0; v < nv; ++v)
+      m.vertex_faces_begin.push_back(base + count[std::size_t(v) + 1]);
+  }
+
+  // This surface's own narrow band, in the same index space.
+  std::vector<openvdb::Vec3d> points(static_cast<std::size_t>(nv));
+  for (Eigen::Index v = 0; v < nv; ++v)
+    points[std::size_t(v)] =
+        m.transform->worldToIndex(openvdb::Vec3d(surface.V(v, 0), surface.V(v, 1), surface.V(v, 2)));
+  const SurfaceAdapter adapter{&points, &surface.F};
+  Int32Grid new_index(kNoIndex);
+  FloatGrid::Ptr new_dist = openvdb::tools::meshToVolume<FloatGrid>(
+      adapter, *m.transform, float(m.band_voxels), float(m.band_voxels),
+      openvdb::tools::UNSIGNED_DISTANCE_FIELD, &new_index);
+  new_dist->tree().voxelizeActiveTiles();
+
+  // Local polygon indices -> global triangle indices.
+  {
+    std::vector<Int32Tree::LeafNodeType*> leaves;
+    leaves.reserve(new_index.tree().leafCount());
+    new_index.tree().getNodes(leaves);
+    const auto shift = openvdb::Int32(offset);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size()),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                          openvdb::Int32* data = leaves[i]->buffer().data();
+                          for (openvdb::Index o = 0; o < Int32Tree::LeafNodeType::SIZE; ++o)
+                            if (data[o] != kNoIndex) data[o] += shift;
+                        }
+                      });
+  }
+  m.merge(new_dist->tree(), new_index.tree());
+}
+
+// Voxel-wise minimum of (distance, index) pairs. Each leaf of the new tree is merged into
+// its own leaf of the accumulated trees, so the leaves are independent and the parallel
+// loop gives the same result for any thread count or schedule.
+void PrintedPart::Impl::merge(const FloatTree& new_dist, const Int32Tree& new_index) {
+  using DistLeaf = FloatTree::LeafNodeType;
+  using IndexLeaf = Int32Tree::LeafNodeType;
+  struct Job {
+    const DistLeaf* src_dist;
+    const IndexLeaf* src_index;
+    DistLeaf* dst_dist;
+    IndexLeaf* dst_index;
+  };
+  std::vector<Job> jobs;
+  jobs.reserve(new_dist.leafCount());
+  FloatTree& dist_tree = dist->tree();
+  Int32Tree& index_tree = index->tree();
+  openvdb::tree::ValueAccessor<FloatTree, false> dist_acc(dist_tree);
+  openvdb::tree::ValueAccessor<Int32Tree, false> index_acc(index_tree);
+  openvdb::tree::ValueAccessor<const Int32Tree, false> src_index_acc(new_index);
+  for (auto it = new_dist.cbeginLeaf(); it; ++it) {
+    const DistLeaf& leaf = *it;
+    if (leaf.isEmpty()) continue;
+    const IndexLeaf* src_index = src_index_acc.probeConstLeaf(leaf.origin());
+    if (!src_index) continue;  // cannot happen: meshToVolume keeps both topologies together
+    // touchLeaf creates missing leaves filled with the (inactive) background.
+    jobs.push_back({&leaf, src_index, dist_acc.touchLeaf(leaf.origin()),
+                    index_acc.touchLeaf(leaf.origin())});
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, jobs.size()),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t j = r.begin(); j != r.end(); ++j) {
+                        const Job& job = jobs[j];
+                        const float* sd = job.src_dist->buffer().data();
+                        const openvdb::Int32* si = job.src_index->buffer().data();
+                        for (auto v = job.src_dist->cbeginValueOn(); v; ++v) {
+                          const openvdb::Index o = v.pos();
+                          const openvdb::Int32 ni = si[o];
+                          if (ni == kNoIndex) continue;
+                          const float nd = sd[o];
+                          const bool was_on = job.dst_dist->isValueOn(o);
+                          const float od = job.dst_dist->getValue(o);
+                          const openvdb::Int32 oi = job.dst_index->getValue(o);
+                          if (!was_on || nd < od || (nd == od && ni < oi)) {
+                            job.dst_dist->setValueOn(o, nd);
+                            job.dst_index->setValueOn(o, ni);
+                          }
+                        }
+                      }
+                    });
+}
+
+double PrintedPart::sampled_distance(const Eigen::Vector3d& p) const {
+  const Impl& m = *impl_;
+  const openvdb::Vec3d ijk = m.transform->worldToIndex(openvdb::Vec3d(p.x(), p.y(), p.z()));
+  openvdb::tree::ValueAccessor<const FloatTree, false> acc(m.dist->tree());
+  float value = m.background;
+  const bool any_active = openvdb::tools::BoxSampler::sample(acc, ijk, value);
+  if (!any_active) return m.options.band;
+  return std::min(double(value), m.options.band);
+}
+
+Thickness PrintedPart::exact_distance(const Eigen::Vector3d& p) const { return impl_->exact(p); }
+
+Thickness PrintedPart::Impl::exact(const Vec3& p) const {
+  const Thickness beyond{options.band, true};
+  if (!p.allFinite()) return beyond;
+  const openvdb::Vec3d xyz = transform->worldToIndex(openvdb::Vec3d(p.x(), p.y(), p.z()));
+  const Coord centre = Coord::round(xyz);
+
+  // The closest-triangle indices of the 3x3x3 voxels around p, without repeats.
+  std::array<openvdb::Int32, 27> candidates;
+  int count = 0;
+  openvdb::tree::ValueAccessor<const Int32Tree, false> acc(index->tree());
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) {
+        openvdb::Int32 t = kNoIndex;
+        if (!acc.probeValue(centre.offsetBy(dx, dy, dz), t) || t == kNoIndex) continue;
+        if (std::find(candidates.begin(), candidates.begin() + count, t) ==
+            candidates.begin() + count)
+          candidates[std::size_t(count++)] = t;
+      }
+  if (count == 0) return beyond;
+
+  // Step 1: the candidates themselves. Step 2: a descent from the best one of each surface.
+  // The answer is the minimum of (distance, index) over everything evaluated, so it does
+  // not depend on the order of evaluation.
+  std::array<Hit, 27> hits;
+  Hit best;
+  for (int i = 0; i < count; ++i) {
+    hits[std::size_t(i)] = evaluate(p, candidates[std::size_t(i)]);
+    if (hits[std::size_t(i)].better_than(best)) best = hits[std::size_t(i)];
+  }
+  for (int i = 0; i < count; ++i) {
+    const Hit& h = hits[std::size_t(i)];
+    const std::uint32_t s = triangles[std::size_t(h.index)].surface;
+    bool best_of_surface = true;
+    for (int j = 0; j < count && best_of_surface; ++j)
+      best_of_surface = !(j != i && triangles[std::size_t(hits[std::size_t(j)].index)].surface == s &&
+                          hits[std::size_t(j)].better_than(h));
+    if (!best_of_surface) continue;
+    const Hit local = descend(p, h);
+    if (local.better_than(best)) best = local;
+  }
+
+  const double d = std::sqrt(best.d2);
+  if (!(d <= options.band)) return beyond;
+  const bool below = (p - best.point).dot(triangles[std::size_t(best.index)].normal) < 0;
+  return {below ? -d : d, false};
+}
+
+Hit PrintedPart::Impl::evaluate(const Vec3& p, openvdb::Int32 t) const {
+  const StoredTriangle& tri = triangles[std::size_t(t)];
+  Hit h;
+  h.index = t;
+  h.point = closest_on_triangle(p, tri.a, tri.b, tri.c);
+  h.d2 = (p - h.point).squaredNorm();
+  return h;
+}
+
+// Moves to the best triangle sharing a vertex with the current one while that is better.
+// Each move strictly decreases (distance, index), so the descent ends.
+Hit PrintedPart::Impl::descend(const Vec3& p, Hit current) const {
+  for (;;) {
+    Hit next = current;
+    for (const std::uint32_t v : triangles[std::size_t(current.index)].vertex)
+      for (std::uint32_t k = vertex_faces_begin[v]; k < vertex_faces_begin[v + 1]; ++k) {
+        const openvdb::Int32 t = vertex_faces[k];
+        if (t == current.index) continue;
+        const Hit h = evaluate(p, t);
+        if (h.better_than(next)) next = h;
+      }
+    if (next.index == current.index) return current;
+    current = next;
+  }
+}
+
+std::size_t PrintedPart::triangle_count() const { return impl_->triangles.size(); }
+
+std::size_t PrintedPart::active_voxels() const {
+  return std::size_t(impl_->dist->tree().activeVoxelCount());
+}
+
+}  // namespace isolayer::slice

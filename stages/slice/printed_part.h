@@ -1,0 +1,50 @@
+#pragma once
+// The part printed so far, as the slice stage needs it for thickness queries (Section 2.3,
+// Eq. 11; Fig. 11): the base S0 and every layer accepted so far, kept as an OpenVDB distance
+// grid that grows layer by layer (each new layer adds only its own narrow band), with the
+// index of the closest triangle per voxel so that a query can return the exact distance.
+#include <Eigen/Core>
+#include <memory>
+
+#include "mesh.h"
+
+namespace isolayer::slice {
+
+struct PrintedPartOptions {
+  double voxel_size = 0.15;  // mm; the default ties it to τ_l (half of it)
+  double band = 2.0;         // mm: distances are exact up to this, "at least band" beyond
+};
+
+struct Thickness {
+  double distance = 0;  // signed: negative where the point lies below (inside) printed material
+  bool beyond_band = false;  // farther than the band from anything printed: distance = band
+};
+
+class PrintedPart {
+ public:
+  explicit PrintedPart(const PrintedPartOptions& options);
+  ~PrintedPart();
+  PrintedPart(const PrintedPart&) = delete;
+  PrintedPart& operator=(const PrintedPart&) = delete;
+
+  // Adds a printed surface: its triangles, and per triangle the unit normal pointing to the
+  // side that is not yet printed (towards growth). The grid is updated with this surface's
+  // narrow band only, never rebuilt.
+  void add_surface(const TriangleMesh& surface, const Points3& growth_normals);
+
+  // Trilinear sample of the grid (unsigned; about half a voxel off near the surface).
+  double sampled_distance(const Eigen::Vector3d& p) const;
+  // The exact distance to the nearest printed triangle, found through the closest-triangle
+  // indices stored in the voxel containing p and its neighbours; signed by the side of that
+  // triangle (negative below it).
+  Thickness exact_distance(const Eigen::Vector3d& p) const;
+
+  std::size_t triangle_count() const;
+  std::size_t active_voxels() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace isolayer::slice

@@ -1,0 +1,118 @@
+#include "slice_io.h"
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+#include "xdmf.h"
+
+namespace isolayer::slice {
+namespace {
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+}
+
+std::vector<double> all_ht(const Decomposition& d) {
+  std::vector<double> h;
+  for (const auto& p : d.patches) h.insert(h.end(), p.ht.data(), p.ht.data() + p.ht.size());
+  return h;
+}
+
+nlohmann::json ht_summary(const Decomposition& d, double threshold) {
+  const auto h = all_ht(d);
+  const double above = static_cast<double>(std::count_if(h.begin(), h.end(), [&](double x) { return x > threshold; }));
+  return {{"max", h.empty() ? 0.0 : *std::max_element(h.begin(), h.end())},
+          {"p99", quantile(h, 0.99)},
+          {"fraction_above", h.empty() ? 0.0 : above / static_cast<double>(h.size())},
+          {"points", h.size()}};
+}
+
+nlohmann::json slice_report(const Decomposition& c, const Decomposition& p, double threshold) {
+  std::vector<double> t;
+  int rect = 0;
+  for (const auto& l : c.patches) t.insert(t.end(), l.thickness.data(), l.thickness.data() + l.thickness.size());
+  for (const auto& l : c.levels) rect += l.rectifications;
+  nlohmann::json j;
+  j["layers"] = {{"count", c.levels.size()},
+                 {"patches", c.patches.size()},
+                 {"thickness_mm",
+                  {{"min", quantile(t, 0)}, {"p01", quantile(t, 0.01)}, {"median", quantile(t, 0.5)}, {"p99", quantile(t, 0.99)}, {"max", quantile(t, 1)}}},
+                 {"intersections", c.intersections},
+                 {"dropped_top_levels", c.dropped_top_levels},
+                 {"rectifications", rect}};
+  j["ht"] = {{"threshold", threshold}, {"curved", ht_summary(c, threshold)}, {"planar", ht_summary(p, threshold)}};
+  j["ht"]["planar"]["layer_count"] = p.levels.size();
+  return j;
+}
+
+// One decomposition as datasets under `group`.
+void write_decomposition(h5::Writer& w, const std::string& g, const Decomposition& d, bool full) {
+  std::vector<double> vertices, thickness, ht, delta, level_delta, level_interval, level_min;
+  std::vector<std::int64_t> faces, v_off{0}, f_off{0}, h_off{0}, order, passes, boundary, clipped, rect, inter, global_faces;
+  for (const auto& p : d.patches) {
+    const std::int64_t base = v_off.back();
+    for (Eigen::Index v = 0; v < p.mesh.V.rows(); ++v) {
+      vertices.insert(vertices.end(), {p.mesh.V(v, 0), p.mesh.V(v, 1), p.mesh.V(v, 2)});
+      thickness.push_back(p.thickness(v));
+      passes.push_back(p.passes[static_cast<std::size_t>(v)]);
+      boundary.push_back(p.on_boundary[static_cast<std::size_t>(v)]);
+    }
+    for (Eigen::Index f = 0; f < p.mesh.F.rows(); ++f) {
+      faces.insert(faces.end(), {p.mesh.F(f, 0), p.mesh.F(f, 1), p.mesh.F(f, 2)});
+      global_faces.insert(global_faces.end(), {base + p.mesh.F(f, 0), base + p.mesh.F(f, 1), base + p.mesh.F(f, 2)});
+    }
+    ht.insert(ht.end(), p.ht.data(), p.ht.data() + p.ht.size());
+    v_off.push_back(static_cast<std::int64_t>(vertices.size() / 3));
+    f_off.push_back(static_cast<std::int64_t>(faces.size() / 3));
+    h_off.push_back(static_cast<std::int64_t>(ht.size()));
+    order.push_back(p.order);
+    delta.push_back(p.delta);
+    clipped.push_back(p.clipped);
+  }
+  for (const auto& l : d.levels) {
+    level_delta.push_back(l.delta);
+    level_interval.push_back(l.interval);
+    level_min.push_back(l.min_thickness);
+    rect.push_back(l.rectifications);
+    inter.push_back(l.intersected);
+  }
+  w.write(g + "/levels/delta", level_delta, "iso-level of each print position", "mm");
+  w.write(g + "/levels/interval", level_interval, "final Δδ from the level below", "mm");
+  w.write(g + "/levels/min_thickness", level_min, "smallest vertex thickness of the level's layers", "mm");
+  w.write(g + "/levels/rectifications", rect, "Eq. 11 rebuilds the level took");
+  w.write(g + "/levels/intersected", inter, "1 where the first build dipped into printed material (Fig. 11)");
+  w.write(g + "/patches/order", order, "print order position (patches of one level share it)");
+  w.write(g + "/patches/delta", delta, "level of each layer patch", "mm");
+  w.write(g + "/patches/clipped", clipped, "1 where the layer left the part and was clipped");
+  w.write_csr(g + "/ht", ht, 1, h_off, "HT ratio (Eq. 1) at each boundary vertex, patch by patch");
+  if (!full) return;
+  const std::uint64_t nv = vertices.size() / 3;
+  w.write_csr(g + "/mesh/vertices", vertices, 3, v_off, "layer vertices, patch by patch", "mm");
+  w.write_csr(g + "/mesh/faces", faces, 3, f_off, "layer triangles, local vertex indices");
+  w.write(g + "/mesh/thickness", std::span<const double>(thickness), {nv}, "signed distance to what was printed before", "mm");
+  w.write(g + "/mesh/passes", std::span<const std::int64_t>(passes), {nv}, "sub-layer passes needed (Fig. 18)");
+  w.write(g + "/mesh/on_boundary", std::span<const std::int64_t>(boundary), {nv}, "1 for boundary vertices");
+  w.write("view/faces", std::span<const std::int64_t>(global_faces), {global_faces.size() / 3, 3}, "global triangles (for viewers)");
+}
+
+}  // namespace
+
+void write_slice(const std::filesystem::path& path, const Decomposition& curved, const Decomposition& planar,
+                 double threshold, const h5::Provenance& prov) {
+  h5::Writer w(path, "slice");
+  write_decomposition(w, "curved", curved, true);
+  write_decomposition(w, "planar", planar, false);
+  w.attribute("", "report", slice_report(curved, planar, threshold).dump());
+  std::uint64_t nv = 0, nf = 0;
+  for (const auto& p : curved.patches) {
+    nv += static_cast<std::uint64_t>(p.mesh.V.rows());
+    nf += static_cast<std::uint64_t>(p.mesh.F.rows());
+  }
+  xdmf::write_sidecar(path, {{"layers", "Triangle", "view/faces", nf, 3, "curved/mesh/vertices/data", nv, 3,
+                              {{"thickness", "curved/mesh/thickness", false, 1, nv}, {"passes", "curved/mesh/passes", false, 1, nv, true}}}});
+  w.commit(prov);
+}
+
+}  // namespace isolayer::slice

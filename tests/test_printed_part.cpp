@@ -1,0 +1,498 @@
+// PrintedPart: the OpenVDB narrow band of the printed part (Section 2.3 thickness queries),
+// checked against brute force over all triangles.
+#include <gtest/gtest.h>
+#include <Eigen/Geometry>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "mesh.h"
+#include "printed_part.h"
+
+namespace {
+
+using isolayer::Faces;
+using isolayer::Points3;
+using isolayer::TriangleMesh;
+using isolayer::Vertices;
+using isolayer::slice::PrintedPart;
+using isolayer::slice::PrintedPartOptions;
+using isolayer::slice::Thickness;
+using Vec3 = Eigen::Vector3d;
+
+struct Surface {
+  TriangleMesh mesh;
+  Points3 normals;  // per face, towards growth
+};
+
+// Face normals oriented so that their dot product with `up(centroid)` is positive.
+Points3 oriented_normals(const TriangleMesh& m, const std::function<Vec3(const Vec3&)>& up) {
+  Points3 n(m.F.rows(), 3);
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    const Vec3 a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+    Vec3 nf = (b - a).cross(c - a).normalized();
+    if (nf.dot(up((a + b + c) / 3.0)) < 0) nf = -nf;
+    n.row(f) = nf.transpose();
+  }
+  return n;
+}
+
+// z = f(x, y) over [x0, x1] x [y0, y1], nx x ny cells, two triangles per cell; normals +z.
+Surface height_field(double x0, double x1, double y0, double y1, int nx, int ny,
+                     const std::function<double(double, double)>& f) {
+  Surface s;
+  s.mesh.V.resize((nx + 1) * (ny + 1), 3);
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      const double x = x0 + (x1 - x0) * i / nx, y = y0 + (y1 - y0) * j / ny;
+      s.mesh.V.row(j * (nx + 1) + i) << x, y, f(x, y);
+    }
+  s.mesh.F.resize(2 * nx * ny, 3);
+  int k = 0;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int v00 = j * (nx + 1) + i, v10 = v00 + 1, v01 = v00 + nx + 1, v11 = v01 + 1;
+      s.mesh.F.row(k++) << v00, v10, v11;
+      s.mesh.F.row(k++) << v00, v11, v01;
+    }
+  s.normals = oriented_normals(s.mesh, [](const Vec3&) { return Vec3(0, 0, 1); });
+  return s;
+}
+
+// Spherical cap: the part of the sphere (centre, radius) within horizontal distance rmax of
+// the axis, as a polar grid; normals point away from the centre.
+Surface spherical_cap(const Vec3& centre, double radius, double rmax, int rings, int segments) {
+  Surface s;
+  const double theta_max = std::asin(rmax / radius);
+  s.mesh.V.resize(1 + rings * segments, 3);
+  s.mesh.V.row(0) = (centre + Vec3(0, 0, radius)).transpose();
+  for (int r = 1; r <= rings; ++r)
+    for (int k = 0; k < segments; ++k) {
+      const double th = theta_max * r / rings, ph = 2 * M_PI * k / segments;
+      s.mesh.V.row(1 + (r - 1) * segments + k) =
+          (centre + radius * Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph),
+                                  std::cos(th)))
+              .transpose();
+    }
+  std::vector<Eigen::Vector3i> faces;
+  for (int k = 0; k < segments; ++k) faces.emplace_back(0, 1 + k, 1 + (k + 1) % segments);
+  for (int r = 1; r < rings; ++r)
+    for (int k = 0; k < segments; ++k) {
+      const int a = 1 + (r - 1) * segments + k, b = 1 + (r - 1) * segments + (k + 1) % segments;
+      const int c = a + segments, d = b + segments;
+      faces.emplace_back(a, c, d);
+      faces.emplace_back(a, d, b);
+    }
+  s.mesh.F.resize(Eigen::Index(faces.size()), 3);
+  for (std::size_t i = 0; i < faces.size(); ++i) s.mesh.F.row(Eigen::Index(i)) = faces[i].transpose();
+  s.normals = oriented_normals(s.mesh, [centre](const Vec3& p) { return Vec3(p - centre); });
+  return s;
+}
+
+Surface flat_square() {  // 20 x 20 mm at z = 0, normal +Z
+  Surface s;
+  s.mesh.V.resize(4, 3);
+  s.mesh.V << -10, -10, 0, 10, -10, 0, 10, 10, 0, -10, 10, 0;
+  s.mesh.F.resize(2, 3);
+  s.mesh.F << 0, 1, 2, 0, 2, 3;
+  s.normals.resize(2, 3);
+  s.normals << 0, 0, 1, 0, 0, 1;
+  return s;
+}
+
+Surface concatenated(const Surface& a, const Surface& b) {
+  Surface s;
+  s.mesh.V.resize(a.mesh.V.rows() + b.mesh.V.rows(), 3);
+  s.mesh.V << a.mesh.V, b.mesh.V;
+  s.mesh.F.resize(a.mesh.F.rows() + b.mesh.F.rows(), 3);
+  s.mesh.F << a.mesh.F, (b.mesh.F.array() + int(a.mesh.V.rows())).matrix();
+  s.normals.resize(a.normals.rows() + b.normals.rows(), 3);
+  s.normals << a.normals, b.normals;
+  return s;
+}
+
+// ---- Brute force, written independently of the library's Ericson routine: project onto
+// the plane, keep the projection if it lies inside, otherwise the nearest of the edges.
+Vec3 bf_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  const double l2 = d.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
+  return a + t * d;
+}
+
+Vec3 bf_closest(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 n = (b - a).cross(c - a);
+  const double n2 = n.squaredNorm();
+  if (n2 > 0) {
+    const Vec3 q = p - n * ((p - a).dot(n) / n2);
+    const double u = (b - q).cross(c - q).dot(n), v = (c - q).cross(a - q).dot(n),
+                 w = (a - q).cross(b - q).dot(n);
+    if (u >= 0 && v >= 0 && w >= 0) return q;
+  }
+  const Vec3 q1 = bf_segment(p, a, b), q2 = bf_segment(p, b, c), q3 = bf_segment(p, c, a);
+  const double d1 = (p - q1).squaredNorm(), d2 = (p - q2).squaredNorm(),
+               d3 = (p - q3).squaredNorm();
+  if (d1 <= d2 && d1 <= d3) return q1;
+  return d2 <= d3 ? q2 : q3;
+}
+
+struct Truth {
+  double distance = std::numeric_limits<double>::infinity();
+  int sign = 0;  // +1 / -1 when every triangle at the minimum distance agrees, else 0
+};
+
+class BruteForce {
+ public:
+  void add(const Surface& s) {
+    for (Eigen::Index f = 0; f < s.mesh.F.rows(); ++f)
+      tris_.push_back({Vec3(s.mesh.V.row(s.mesh.F(f, 0))), Vec3(s.mesh.V.row(s.mesh.F(f, 1))),
+                       Vec3(s.mesh.V.row(s.mesh.F(f, 2))), Vec3(s.normals.row(f))});
+  }
+  Truth query(const Vec3& p) const {
+    std::vector<std::pair<double, double>> hits;  // (distance, signed dot)
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& t : tris_) {
+      const Vec3 q = bf_closest(p, t[0], t[1], t[2]);
+      const double d = (p - q).norm();
+      if (d < best + 1e-12) {
+        hits.push_back({d, (p - q).dot(t[3])});
+        best = std::min(best, d);
+      }
+    }
+    Truth r;
+    r.distance = best;
+    int s = 0;
+    for (const auto& [d, dot] : hits) {
+      if (d > best + 1e-12) continue;
+      const int si = std::abs(dot) < 1e-12 ? 0 : (dot < 0 ? -1 : 1);
+      if (si == 0 || (s != 0 && si != s)) return r;  // ambiguous: leave sign 0
+      s = si;
+    }
+    r.sign = s;
+    return r;
+  }
+  const std::vector<std::array<Vec3, 4>>& triangles() const { return tris_; }
+
+ private:
+  std::vector<std::array<Vec3, 4>> tris_;
+};
+
+void add(PrintedPart& part, BruteForce* bf, const Surface& s) {
+  part.add_surface(s.mesh, s.normals);
+  if (bf) bf->add(s);
+}
+
+// The two-layer scene of the brute-force tests: a sinusoidal height field (3200 triangles)
+// and, added later, a spherical cap above it (2880 triangles).
+Surface layer_a() {
+  return height_field(0, 30, 0, 30, 40, 40,
+                      [](double x, double y) { return 0.8 * std::sin(x / 3) * std::cos(y / 4); });
+}
+Surface layer_b() { return spherical_cap(Vec3(15, 15, -6), 10, 7, 24, 60); }
+
+// Points whose brute-force distance is below `band`: half uniform in the bounding box, half
+// close to the surfaces (a random point of a random triangle, moved by up to 0.5 mm).
+std::vector<Vec3> points_in_band(const BruteForce& bf, double band, int n, std::uint64_t seed,
+                                 std::vector<Truth>* truths) {
+  std::mt19937_64 rng(seed);
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (const auto& t : bf.triangles())
+    for (int k = 0; k < 3; ++k) lo = lo.cwiseMin(t[k]), hi = hi.cwiseMax(t[k]);
+  lo.array() -= band;
+  hi.array() += band;
+  std::uniform_real_distribution<double> u(0, 1);
+  std::uniform_int_distribution<std::size_t> pick(0, bf.triangles().size() - 1);
+  std::vector<Vec3> pts;
+  while (int(pts.size()) < n) {
+    Vec3 p;
+    if (pts.size() % 2 == 0) {
+      p = lo + (hi - lo).cwiseProduct(Vec3(u(rng), u(rng), u(rng)));
+    } else {
+      const auto& t = bf.triangles()[pick(rng)];
+      double r1 = u(rng), r2 = u(rng);
+      if (r1 + r2 > 1) r1 = 1 - r1, r2 = 1 - r2;
+      const Vec3 dir = Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized();
+      p = t[0] + r1 * (t[1] - t[0]) + r2 * (t[2] - t[0]) + 0.5 * u(rng) * dir;
+    }
+    const Truth tr = bf.query(p);
+    if (tr.distance < band - 1e-6) {
+      pts.push_back(p);
+      truths->push_back(tr);
+    }
+  }
+  return pts;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// ---- (1) flat layer ----
+
+TEST(PrintedPart, FlatLayerExactAndSampled) {
+  const PrintedPartOptions opt;  // voxel 0.15, band 2.0
+  PrintedPart part(opt);
+  add(part, nullptr, flat_square());
+  EXPECT_EQ(part.triangle_count(), 2u);
+  EXPECT_GT(part.active_voxels(), 0u);
+  for (const double h : {0.3, 0.7, 1.5, 0.01, 0.05, 1.99}) {
+    for (const Vec3& xy : {Vec3(0, 0, 0), Vec3(0.031, -0.077, 0), Vec3(3.3, 4.1, 0)}) {
+      const Vec3 p = xy + Vec3(0, 0, h);
+      const Thickness t = part.exact_distance(p);
+      EXPECT_FALSE(t.beyond_band) << h;
+      EXPECT_NEAR(t.distance, h, 1e-9) << h;
+      EXPECT_LE(std::abs(part.sampled_distance(p) - h), 0.5 * opt.voxel_size + 1e-6) << h;
+    }
+  }
+  for (const double h : {-0.4, -0.02, -1.2}) {
+    const Vec3 p(0.2, 0.1, h);
+    const Thickness t = part.exact_distance(p);
+    EXPECT_FALSE(t.beyond_band);
+    EXPECT_NEAR(t.distance, h, 1e-9) << h;  // below the layer: negative
+    EXPECT_LE(std::abs(part.sampled_distance(p) - std::abs(h)), 0.5 * opt.voxel_size + 1e-6);
+  }
+  // Beside the square (closest point on its edge x = 10): exact to the edge.
+  const Thickness side = part.exact_distance(Vec3(10.6, 0, 0.8));
+  EXPECT_NEAR(side.distance, 1.0, 1e-9);
+}
+
+// ---- (2) curved layers against brute force ----
+
+TEST(PrintedPart, CurvedLayersMatchBruteForce) {
+  const PrintedPartOptions opt;
+  PrintedPart part(opt);
+  BruteForce bf;
+  add(part, &bf, layer_a());
+  add(part, &bf, layer_b());
+  ASSERT_EQ(part.triangle_count(), bf.triangles().size());
+
+  std::vector<Truth> truth;
+  const auto pts = points_in_band(bf, opt.band, 2000, 12345, &truth);
+  double max_exact_err = 0, max_sampled_err = 0, max_sampled_err_near = 0;
+  int sign_checked = 0, sign_wrong = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Thickness t = part.exact_distance(pts[i]);
+    ASSERT_FALSE(t.beyond_band) << "point " << i << " at " << truth[i].distance;
+    const double err = std::abs(std::abs(t.distance) - truth[i].distance);
+    max_exact_err = std::max(max_exact_err, err);
+    EXPECT_NEAR(std::abs(t.distance), truth[i].distance, 1e-9)
+        << "point " << i << " (" << pts[i].transpose() << ")";
+    if (truth[i].sign != 0) {
+      ++sign_checked;
+      if ((t.distance < 0 ? -1 : 1) != truth[i].sign) ++sign_wrong;
+    }
+    const double se = std::abs(part.sampled_distance(pts[i]) - truth[i].distance);
+    max_sampled_err = std::max(max_sampled_err, se);
+    if (truth[i].distance < opt.voxel_size) max_sampled_err_near = std::max(max_sampled_err_near, se);
+    EXPECT_LE(se, 0.6 * opt.voxel_size) << "point " << i << " truth " << truth[i].distance;
+  }
+  EXPECT_EQ(sign_wrong, 0) << "of " << sign_checked;
+  EXPECT_GT(sign_checked, 1900);
+  std::cout << "[ stats    ] " << pts.size() << " points, " << part.triangle_count()
+            << " triangles: max |exact - brute force| = " << max_exact_err
+            << " mm; max |sampled - truth| = " << max_sampled_err / opt.voxel_size
+            << " voxel (" << max_sampled_err_near / opt.voxel_size
+            << " voxel for truth < 1 voxel); signs checked " << sign_checked << std::endl;
+}
+
+// The cap's pole is a fan of 60 slivers about 0.03 mm wide, much narrower than a voxel:
+// the 27 voxel indices alone miss the closest sliver (errors up to 0.05 mm were measured);
+// the descent over shared vertices finds it. Without shared vertices (an unwelded copy of
+// the same cap) only the voxel indices are left, and the error stays within the bound
+// documented in printed_part.cpp: sqrt(3) voxels, never below the truth.
+TEST(PrintedPart, SliverFanAtPole) {
+  const PrintedPartOptions opt;
+  const Surface cap = layer_b();
+  Surface unwelded;
+  unwelded.mesh.V.resize(3 * cap.mesh.F.rows(), 3);
+  unwelded.mesh.F.resize(cap.mesh.F.rows(), 3);
+  for (Eigen::Index f = 0; f < cap.mesh.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      unwelded.mesh.V.row(3 * f + k) = cap.mesh.V.row(cap.mesh.F(f, k));
+      unwelded.mesh.F(f, k) = int(3 * f + k);
+    }
+  unwelded.normals = cap.normals;
+  PrintedPart welded_part(opt), unwelded_part(opt);
+  BruteForce bf;
+  add(welded_part, &bf, cap);
+  add(unwelded_part, nullptr, unwelded);
+
+  std::mt19937_64 rng(4242);
+  std::uniform_real_distribution<double> u(-0.4, 0.4);
+  const Vec3 pole(15, 15, 4);
+  double max_unwelded = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const Vec3 p = pole + Vec3(u(rng), u(rng), u(rng));
+    const double truth = bf.query(p).distance;
+    const Thickness w = welded_part.exact_distance(p), uw = unwelded_part.exact_distance(p);
+    ASSERT_FALSE(w.beyond_band);
+    EXPECT_NEAR(std::abs(w.distance), truth, 1e-9) << p.transpose();
+    const double excess = std::abs(uw.distance) - truth;
+    EXPECT_GE(excess, -1e-9);
+    EXPECT_LE(excess, std::sqrt(3.0) * opt.voxel_size);
+    max_unwelded = std::max(max_unwelded, excess);
+  }
+  std::cout << "[ stats    ] pole fan: unwelded (no adjacency) max excess " << max_unwelded
+            << " mm = " << max_unwelded / opt.voxel_size << " voxel" << std::endl;
+}
+
+// ---- (3) beyond the band ----
+
+TEST(PrintedPart, BeyondBand) {
+  const PrintedPartOptions opt;
+  {
+    PrintedPart empty(opt);
+    const Thickness t = empty.exact_distance(Vec3(0, 0, 0));
+    EXPECT_TRUE(t.beyond_band);
+    EXPECT_EQ(t.distance, opt.band);
+    EXPECT_EQ(empty.sampled_distance(Vec3(0, 0, 0)), opt.band);
+    EXPECT_EQ(empty.active_voxels(), 0u);
+    EXPECT_EQ(empty.triangle_count(), 0u);
+  }
+  PrintedPart part(opt);
+  add(part, nullptr, flat_square());
+  // 2.05 lies inside the grid's band (ceil(2.0 / 0.15) = 14 voxels = 2.1 mm) but beyond
+  // the requested band: reported as beyond.
+  for (const Vec3& p : {Vec3(0, 0, 2.05), Vec3(0, 0, 2.5), Vec3(0, 0, -3), Vec3(0, 0, 40),
+                       Vec3(100, 100, 0), Vec3(12.5, 0, 0), Vec3(-1e6, 3, 7)}) {
+    const Thickness t = part.exact_distance(p);
+    EXPECT_TRUE(t.beyond_band) << p.transpose();
+    EXPECT_EQ(t.distance, opt.band) << p.transpose();
+    EXPECT_EQ(part.sampled_distance(p), opt.band) << p.transpose();
+  }
+  // Just inside.
+  const Thickness in = part.exact_distance(Vec3(0, 0, 1.95));
+  EXPECT_FALSE(in.beyond_band);
+  EXPECT_NEAR(in.distance, 1.95, 1e-9);
+  // Non-finite queries do not crash.
+  EXPECT_TRUE(part.exact_distance(Vec3(std::nan(""), 0, 0)).beyond_band);
+}
+
+// ---- (4) incremental adding ----
+
+TEST(PrintedPart, IncrementalEqualsUnion) {
+  const PrintedPartOptions opt;
+  const Surface a = layer_a(), b = layer_b();
+  PrintedPart inc(opt);
+  BruteForce bf;
+  add(inc, &bf, a);
+  const std::size_t voxels_a = inc.active_voxels();
+  add(inc, &bf, b);
+  PrintedPart once(opt);
+  add(once, nullptr, concatenated(a, b));
+  PrintedPart only_b(opt);
+  add(only_b, nullptr, b);
+  ASSERT_EQ(inc.triangle_count(), once.triangle_count());
+
+  const double rel = std::abs(double(inc.active_voxels()) - double(once.active_voxels())) /
+                     double(once.active_voxels());
+  std::cout << "[ stats    ] active voxels: A " << voxels_a << ", B alone "
+            << only_b.active_voxels() << ", A then B " << inc.active_voxels()
+            << ", A u B at once " << once.active_voxels() << " (relative difference " << rel
+            << ")" << std::endl;
+  EXPECT_LT(rel, 0.01);
+  EXPECT_GT(inc.active_voxels(), voxels_a);
+  EXPECT_LT(inc.active_voxels(), voxels_a + only_b.active_voxels());
+
+  std::vector<Truth> truth;
+  const auto pts = points_in_band(bf, opt.band, 1000, 777, &truth);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Thickness ti = inc.exact_distance(pts[i]), to = once.exact_distance(pts[i]);
+    ASSERT_FALSE(ti.beyond_band);
+    EXPECT_NEAR(std::abs(ti.distance), truth[i].distance, 1e-9) << i;
+    EXPECT_NEAR(ti.distance, to.distance, 1e-12) << i;
+  }
+}
+
+// ---- (5) determinism ----
+
+TEST(PrintedPart, DeterministicForAnyThreadCount) {
+  const PrintedPartOptions opt;
+  const Surface a = layer_a(), b = layer_b();
+  auto build = [&](PrintedPart& p) {
+    p.add_surface(a.mesh, a.normals);
+    p.add_surface(b.mesh, b.normals);
+  };
+  PrintedPart serial(opt), parallel1(opt), parallel2(opt);
+  tbb::task_arena one(1);
+  one.execute([&] { build(serial); });
+  build(parallel1);
+  build(parallel2);
+  EXPECT_EQ(serial.active_voxels(), parallel1.active_voxels());
+  EXPECT_EQ(parallel1.active_voxels(), parallel2.active_voxels());
+
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> ux(-2, 32), uz(-3, 6);
+  int inside = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec3 p(ux(rng), ux(rng), uz(rng));
+    const Thickness s = serial.exact_distance(p), p1 = parallel1.exact_distance(p),
+                    p2 = parallel2.exact_distance(p);
+    ASSERT_EQ(s.distance, p1.distance) << p.transpose();  // bitwise equal
+    ASSERT_EQ(s.beyond_band, p1.beyond_band);
+    ASSERT_EQ(p1.distance, p2.distance);
+    ASSERT_EQ(p1.beyond_band, p2.beyond_band);
+    ASSERT_EQ(serial.sampled_distance(p), parallel1.sampled_distance(p));
+    ASSERT_EQ(parallel1.sampled_distance(p), parallel2.sampled_distance(p));
+    inside += !s.beyond_band;
+  }
+  EXPECT_GT(inside, 5000);
+}
+
+// ---- micro-benchmark (prints only) ----
+
+TEST(PrintedPart, Benchmark) {
+  const PrintedPartOptions opt;
+  // 70 x 70 cells = 9800 triangles over 60 x 60 mm, and a second such layer 0.3 mm above.
+  auto layer = [](double dz) {
+    return height_field(0, 60, 0, 60, 70, 70, [dz](double x, double y) {
+      return dz + 1.5 * std::sin(x / 7) * std::cos(y / 9);
+    });
+  };
+  const Surface s0 = layer(0), s1 = layer(0.3);
+  PrintedPart part(opt);
+  auto t0 = std::chrono::steady_clock::now();
+  part.add_surface(s0.mesh, s0.normals);
+  const double add_first = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  part.add_surface(s1.mesh, s1.normals);
+  const double add_second = seconds_since(t0);
+
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> ux(0, 60), uz(-1.5, 1.5);
+  std::vector<Vec3> pts(100000);
+  for (auto& p : pts) {
+    p = Vec3(ux(rng), ux(rng), 0);
+    p.z() = 1.5 * std::sin(p.x() / 7) * std::cos(p.y() / 9) + uz(rng);
+  }
+  double sum = 0;
+  int beyond = 0;
+  t0 = std::chrono::steady_clock::now();
+  for (const auto& p : pts) {
+    const Thickness t = part.exact_distance(p);
+    sum += t.distance;
+    beyond += t.beyond_band;
+  }
+  const double t_exact = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  for (const auto& p : pts) sum += part.sampled_distance(p);
+  const double t_sampled = seconds_since(t0);
+  std::cout << "[ bench    ] add_surface of " << s0.mesh.F.rows() << " triangles: first "
+            << add_first * 1e3 << " ms, second " << add_second * 1e3 << " ms; active voxels "
+            << part.active_voxels() << "\n"
+            << "[ bench    ] exact_distance: " << pts.size() / t_exact
+            << " queries/s; sampled_distance: " << pts.size() / t_sampled
+            << " queries/s (single thread; " << beyond << " beyond band; checksum " << sum
+            << ")" << std::endl;
+  SUCCEED();
+}
+
+}  // namespace

@@ -1,0 +1,99 @@
+// The slice stage: Curved_Layer_Decomposition (Section 2.3) with Eq. 11 rectification.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli.h"
+#include "clip_to_solid.h"
+#include "decomposition.h"
+#include "field.h"
+#include "shapes.h"
+
+using namespace isolayer;
+
+namespace {
+
+field::FieldResult field_of(const TriangleMesh& m) {
+  field::FieldOptions o;
+  o.remesh = field::RemeshMode::Never;
+  return field::compute_field(m, o, "test");
+}
+
+slice::DecompositionOptions options(double tau_min) {
+  slice::DecompositionOptions o;
+  o.choice.target_thickness = 0.5;
+  o.tau_min = tau_min;
+  o.tau_max = 1.0;
+  o.grid.voxel_size = 0.3;
+  o.grid.band = 2.0;
+  return o;
+}
+
+}  // namespace
+
+TEST(Slice, CylinderLayersAreFlatAndHalfAMillimetreApart) {
+  const auto f = field_of(test::cylinder(8, 10, 64, 20));
+  const harmonic::SolidClipper solid(f.mesh);
+  const auto d = slice::decompose(f, solid, options(0.3));
+  ASSERT_GE(d.levels.size(), 18u);
+  EXPECT_EQ(d.intersections, 0u);
+  for (std::size_t k = 0; k < d.patches.size(); ++k) {
+    const auto& p = d.patches[k];
+    if (p.delta >= 10) continue;  // past the rim the levels run across the top
+    EXPECT_LT(p.mesh.V.col(2).maxCoeff() - p.mesh.V.col(2).minCoeff(), 1e-7) << "flat";
+    EXPECT_EQ(d.levels[static_cast<std::size_t>(p.order)].rectifications, 0);
+    // Thickness (the exact distance to the layer below) is τ0 = 0.5 everywhere, to the heat
+    // method's accuracy on δ*.
+    EXPECT_NEAR(p.thickness.minCoeff(), 0.5, 1e-3);
+    EXPECT_NEAR(p.thickness.maxCoeff(), 0.5, 1e-3);
+    for (int n : p.passes) EXPECT_EQ(n, 1);
+  }
+}
+
+TEST(Slice, ThinLayersAreRectifiedByEquation11) {
+  // τ_l above τ0 forces Eq. 11 on every level: Δδ' = Δδ · τ_l / τ_min = 0.5 · 0.6 / 0.5.
+  const auto f = field_of(test::cylinder(8, 10, 64, 20));
+  const harmonic::SolidClipper solid(f.mesh);
+  const auto d = slice::decompose(f, solid, options(0.6));
+  int rectified = 0;
+  for (const auto& p : d.patches) {
+    if (p.delta >= 10) continue;
+    EXPECT_GE(p.thickness.minCoeff(), 0.6 - 1e-3);
+    rectified += d.levels[static_cast<std::size_t>(p.order)].rectifications;
+  }
+  EXPECT_GE(rectified, 10);
+  for (const auto& l : d.levels)
+    if (l.delta < 10) EXPECT_NEAR(l.interval, 0.6, 1e-3);
+}
+
+TEST(Slice, ThicknessBeyondTauMaxAsksForSubLayerPasses) {
+  // With τ_u below τ0 every layer needs two passes (Fig. 18).
+  const auto f = field_of(test::cylinder(8, 6, 48, 12));
+  const harmonic::SolidClipper solid(f.mesh);
+  auto o = options(0.3);
+  o.tau_max = 0.3;
+  const auto d = slice::decompose(f, solid, o);
+  for (const auto& p : d.patches)
+    if (p.delta < 6)
+      for (int n : p.passes) EXPECT_EQ(n, 2);
+}
+
+// The paper's claim on real parts (Fig. 27): curved layers keep HT below the threshold far
+// more often than planar layers with as many layers, with no intersecting layers.
+class SliceOnModels : public ::testing::TestWithParam<const char*> {};
+TEST_P(SliceOnModels, CurvedLayersBeatPlanarOnHt) {
+  const auto out = test::temp_dir("slice") / "out";
+  const auto r = test::run_program("isolayer", {"run", test::model(GetParam()).string(), "-o", out.string(), "-q"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto report = nlohmann::json::parse(test::read_text(out / "report.json"));
+  EXPECT_EQ(report["layers"]["intersections"], 0);
+  const double curved = report["ht"]["curved"]["fraction_above"], planar = report["ht"]["planar"]["fraction_above"];
+  std::cout << GetParam() << ": " << report["layers"]["count"] << " layers, HT > 1.5 on " << 100 * curved
+            << " % of boundary points (planar " << 100 * planar << " %), p99 " << report["ht"]["curved"]["p99"]
+            << " (planar " << report["ht"]["planar"]["p99"] << ")\n";
+  EXPECT_LT(curved, 0.5 * planar);
+}
+INSTANTIATE_TEST_SUITE_P(Models, SliceOnModels, ::testing::Values("y_branch.obj", "arch_ring.obj"), [](const auto& info) {
+  std::string n = info.param;
+  return n.substr(0, n.find('.'));
+});
