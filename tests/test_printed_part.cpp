@@ -2,6 +2,7 @@
 // checked against brute force over all triangles.
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -152,14 +153,22 @@ struct Truth {
 class BruteForce {
  public:
   void add(const Surface& s) {
-    for (Eigen::Index f = 0; f < s.mesh.F.rows(); ++f)
+    for (Eigen::Index f = 0; f < s.mesh.F.rows(); ++f) {
       tris_.push_back({Vec3(s.mesh.V.row(s.mesh.F(f, 0))), Vec3(s.mesh.V.row(s.mesh.F(f, 1))),
                        Vec3(s.mesh.V.row(s.mesh.F(f, 2))), Vec3(s.normals.row(f))});
+      const auto& t = tris_.back();
+      boxes_.push_back({t[0].cwiseMin(t[1]).cwiseMin(t[2]), t[0].cwiseMax(t[1]).cwiseMax(t[2])});
+    }
   }
+  // Every triangle, except those whose bounding box is already farther than the best
+  // distance so far (they cannot be at the minimum, nor tie with it).
   Truth query(const Vec3& p) const {
     std::vector<std::pair<double, double>> hits;  // (distance, signed dot)
     double best = std::numeric_limits<double>::infinity();
-    for (const auto& t : tris_) {
+    for (std::size_t i = 0; i < tris_.size(); ++i) {
+      const auto& t = tris_[i];
+      const Vec3 gap = (boxes_[i][0] - p).cwiseMax(p - boxes_[i][1]).cwiseMax(0.0);
+      if (gap.norm() > best + 1e-9) continue;
       const Vec3 q = bf_closest(p, t[0], t[1], t[2]);
       const double d = (p - q).norm();
       if (d < best + 1e-12) {
@@ -183,6 +192,7 @@ class BruteForce {
 
  private:
   std::vector<std::array<Vec3, 4>> tris_;
+  std::vector<std::array<Vec3, 2>> boxes_;
 };
 
 void add(PrintedPart& part, BruteForce* bf, const Surface& s) {
@@ -344,6 +354,34 @@ TEST(PrintedPart, SliverFanAtPole) {
             << " mm = " << max_unwelded / opt.voxel_size << " voxel" << std::endl;
 }
 
+// Triangles smaller than a voxel everywhere (0.1 mm cells, 0.15 mm voxels) on a rippled
+// surface whose radius of curvature (0.41 mm in the ripple's troughs) is smaller than many
+// query distances: several local minima of the distance over the surface. A descent from
+// the best voxel candidate only was measured to miss here; the descents from every
+// candidate must not.
+TEST(PrintedPart, DenseRippledSurfaceMatchesBruteForce) {
+  const PrintedPartOptions opt;
+  PrintedPart part(opt);
+  BruteForce bf;
+  add(part, &bf, height_field(0, 10, 0, 10, 100, 100, [](double x, double y) {
+        return 0.8 * std::sin(x / 3) * std::cos(y / 4) + 0.1 * std::sin(7 * x) * std::cos(5 * y);
+      }));
+  std::vector<Truth> truth;
+  const auto pts = points_in_band(bf, opt.band, 20000, 31337, &truth);
+  double max_err = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Thickness t = part.exact_distance(pts[i]);
+    ASSERT_FALSE(t.beyond_band);
+    max_err = std::max(max_err, std::abs(std::abs(t.distance) - truth[i].distance));
+    EXPECT_NEAR(std::abs(t.distance), truth[i].distance, 1e-9) << pts[i].transpose();
+    if (truth[i].sign != 0) {
+      EXPECT_EQ(t.distance < 0 ? -1 : 1, truth[i].sign) << i;
+    }
+  }
+  std::cout << "[ stats    ] dense rippled surface, " << part.triangle_count()
+            << " triangles: max |exact - brute force| = " << max_err << " mm" << std::endl;
+}
+
 // ---- (3) beyond the band ----
 
 TEST(PrintedPart, BeyondBand) {
@@ -445,6 +483,19 @@ TEST(PrintedPart, DeterministicForAnyThreadCount) {
     inside += !s.beyond_band;
   }
   EXPECT_GT(inside, 5000);
+
+  // Queries are const and may run concurrently: the same answers from a parallel loop.
+  std::vector<Vec3> pts(20000);
+  for (auto& p : pts) p = Vec3(ux(rng), ux(rng), uz(rng));
+  std::vector<double> exact(pts.size()), sampled(pts.size());
+  tbb::parallel_for(std::size_t(0), pts.size(), [&](std::size_t i) {
+    exact[i] = parallel1.exact_distance(pts[i]).distance;
+    sampled[i] = parallel1.sampled_distance(pts[i]);
+  });
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    ASSERT_EQ(exact[i], serial.exact_distance(pts[i]).distance);
+    ASSERT_EQ(sampled[i], serial.sampled_distance(pts[i]));
+  }
 }
 
 // ---- micro-benchmark (prints only) ----
