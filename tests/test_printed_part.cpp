@@ -355,10 +355,10 @@ TEST(PrintedPart, SliverFanAtPole) {
 }
 
 // Triangles smaller than a voxel everywhere (0.1 mm cells, 0.15 mm voxels) on a rippled
-// surface whose radius of curvature (0.41 mm in the ripple's troughs) is smaller than many
-// query distances: several local minima of the distance over the surface. A descent from
-// the best voxel candidate only was measured to miss here; the descents from every
-// candidate must not.
+// surface whose radius of curvature (down to about 0.2 mm) is smaller than most query
+// distances: the distance over the surface has several local minima. A descent from the
+// best voxel candidate only missed 12 of these 20000 points (by up to 0.0016 mm); the
+// descents from every candidate must miss none.
 TEST(PrintedPart, DenseRippledSurfaceMatchesBruteForce) {
   const PrintedPartOptions opt;
   PrintedPart part(opt);
@@ -412,6 +412,10 @@ TEST(PrintedPart, BeyondBand) {
   EXPECT_NEAR(in.distance, 1.95, 1e-9);
   // Non-finite queries do not crash.
   EXPECT_TRUE(part.exact_distance(Vec3(std::nan(""), 0, 0)).beyond_band);
+  EXPECT_EQ(part.sampled_distance(Vec3(std::nan(""), 0, 0)), opt.band);
+  EXPECT_TRUE(part.exact_distance(Vec3(1e300, 0, 0)).beyond_band);
+  EXPECT_EQ(part.sampled_distance(Vec3(0, -1e300, 0)), opt.band);
+  EXPECT_TRUE(part.exact_distance(Vec3(0, 0, INFINITY)).beyond_band);
 }
 
 // ---- (4) incremental adding ----

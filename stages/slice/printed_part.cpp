@@ -1,8 +1,8 @@
 // The printed part as an incrementally grown narrow-band distance grid (Section 2.3).
 //
 // Data kept:
-//  - every triangle ever added (three corners, in mm), its growth normal and its surface, in
-//    one global list; a triangle's global index is its position in that list;
+//  - every triangle ever added (three corners, in mm) and its growth normal, in one global
+//    list; a triangle's global index is its position in that list;
 //  - per surface, which triangles share each vertex (for the local refinement below);
 //  - `dist`: an openvdb::FloatGrid of the unsigned distance (mm) from each voxel centre to
 //    the nearest printed triangle, active in a narrow band of `band_voxels` voxels;
@@ -16,23 +16,33 @@
 //  1. gathers the closest-triangle indices of the voxel containing p and its 26 neighbours
 //     and evaluates the exact point-triangle distance to each (Ericson, Real-Time Collision
 //     Detection, 5.1.5);
-//  2. refines locally: from the best candidate of each surface present, it moves to the
-//     closest triangle among those sharing a vertex with the current one, while that is
-//     strictly closer (a descent over the surface's vertex adjacency).
+//  2. refines locally: from each candidate it moves to the closest of the triangles that
+//     share a vertex with the current one, while that is strictly closer (a descent over
+//     the surface's vertex adjacency); the answer is the closest triangle evaluated, ties
+//     going to the smaller index; its growth normal gives the sign.
 // Step 1 alone is what the grid offers: each of the 27 voxel centres c stores the triangle
 // closest to c, and the triangle T closest to p is found whenever T is also closest to one
 // of these centres. That fails where T's Voronoi region is too thin to hold any of the 27
-// centres near p: triangles much smaller than a voxel, typically fans of slivers around a
-// pole or a cone apex (the test's spherical cap: errors up to 0.05 mm with 0.15 mm voxels).
-// Step 2 repairs these cases: the descent stops only at a triangle whose closest point is a
-// local minimum of the distance from p over the surface, which is the global one as long as
-// p is nearer to the surface than its local feature size. What can still be missed: a
-// surface none of whose triangles is closest to any of the 27 centres (two surfaces almost
-// equidistant from p within a voxel), and meshes whose triangles do not share vertex indices
-// (no adjacency, step 1 only). In both cases the error is bounded by 2|p - c0| <= sqrt(3)
-// voxels, c0 the centre of p's voxel. meshToVolume's own index grid is made by propagating
+// centres: triangles much smaller than a voxel, typically fans of slivers around a pole or
+// a cone apex (the test's spherical cap: errors up to 0.05 mm with 0.15 mm voxels).
+// Step 2 repairs these cases: a descent stops only at a triangle whose closest point is a
+// local minimum of the distance from p over the surface, and that is the global minimum
+// whenever p is nearer to the surface than the surface's local feature size (radius of
+// curvature, half the distance to another sheet), or when any candidate lies in the right
+// basin. What can still be missed:
+//  - the true closest triangle when p is farther than the local radius of curvature of a
+//    rippled surface and no candidate lies in its basin (descending from the best candidate
+//    only missed 12 of the 20000 points of the test DenseRippledSurfaceMatchesBruteForce,
+//    by up to 0.0016 mm; descending from every candidate, as done, misses none there);
+//  - a surface none of whose triangles is closest to any of the 27 centres (several
+//    surfaces almost equidistant from p within a voxel);
+//  - anything step 2 needs adjacency for, on meshes whose triangles do not share vertex
+//    indices (unwelded): step 1 only.
+// The error is never negative (the answer is the distance to a real triangle) and is at
+// most 2|p - c0| <= sqrt(3) voxels, c0 the centre of p's voxel, wherever the triangle stored
+// at c0 is truly the closest to c0. meshToVolume's own index grid is made by propagating
 // indices from neighbouring voxels beyond the first one or two voxels from the surface, so
-// the same caveats apply there; step 2 covers that as well.
+// that holds only approximately far from the surface; step 2 makes up for it.
 #include "printed_part.h"
 
 #include <openvdb/openvdb.h>
@@ -66,9 +76,8 @@ const openvdb::Int32 kNoIndex = openvdb::Int32(openvdb::util::INVALID_IDX);
 
 struct StoredTriangle {
   Vec3 a, b, c;
-  Vec3 normal;                        // growth side
+  Vec3 normal;                          // growth side
   std::array<std::uint32_t, 3> vertex;  // global vertex ids (into vertex_faces_begin)
-  std::uint32_t surface;              // which add_surface() call
 };
 
 // A triangle evaluated for a query: squared distance, global index, closest point.
@@ -132,6 +141,19 @@ Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
+// The triangles the descents of one query have walked through. Small: a descent takes a
+// few steps; past the capacity nothing is remembered (costs repeated work, not accuracy).
+struct Walked {
+  std::array<openvdb::Int32, 128> index;
+  int size = 0;
+  bool contains(openvdb::Int32 t) const {
+    return std::find(index.begin(), index.begin() + size, t) != index.begin() + size;
+  }
+  void add(openvdb::Int32 t) {
+    if (size < int(index.size())) index[std::size_t(size++)] = t;
+  }
+};
+
 // meshToVolume's view of one surface: corners already in index space.
 struct SurfaceAdapter {
   const std::vector<openvdb::Vec3d>* points;
@@ -160,12 +182,11 @@ struct PrintedPart::Impl {
   Int32Grid::Ptr index;
   std::vector<StoredTriangle> triangles;
   // Vertex -> triangles of its surface, as one CSR over all surfaces' vertices.
-  std::vector<std::uint32_t> vertex_faces_begin{0};
+  std::vector<std::size_t> vertex_faces_begin{0};
   std::vector<openvdb::Int32> vertex_faces;
-  std::uint32_t surfaces = 0;
 
   Hit evaluate(const Vec3& p, openvdb::Int32 t) const;
-  Hit descend(const Vec3& p, Hit from) const;
+  Hit descend(const Vec3& p, Hit from, Walked& walked) const;
   Thickness exact(const Vec3& p) const;
   void merge(const FloatTree& new_dist, const Int32Tree& new_index);
 };
@@ -213,43 +234,14 @@ void PrintedPart::add_surface(const TriangleMesh& surface, const Points3& growth
   const std::size_t vertex_offset = m.vertex_faces_begin.size() - 1;
   if (offset + std::size_t(nf) >= std::size_t(std::numeric_limits<openvdb::Int32>::max()) ||
       vertex_offset + std::size_t(nv) >= std::size_t(std::numeric_limits<std::uint32_t>::max()))
-    throw std::length_error("PrintedPart::add_surface: too many triangles for Int32 indices");
+    throw std::length_error("PrintedPart::add_surface: too many triangles or vertices");
 
-  // Store the triangles with their global indices offset..offset+nf-1.
-  m.triangles.reserve(offset + std::size_t(nf));
-  for (Eigen::Index f = 0; f < nf; ++f) {
-    StoredTriangle t;
-    t.a = surface.V.row(surface.F(f, 0)).transpose();
-    t.b = surface.V.row(surface.F(f, 1)).transpose();
-    t.c = surface.V.row(surface.F(f, 2)).transpose();
-    t.normal = growth_normals.row(f).transpose();
-    for (int k = 0; k < 3; ++k) t.vertex[std::size_t(k)] = std::uint32_t(vertex_offset + std::size_t(surface.F(f, k)));
-    t.surface = m.surfaces;
-    m.triangles.push_back(t);
-  }
-  ++m.surfaces;
-  // Vertex -> faces for this surface's vertices, appended to the CSR.
-  {
-    std::vector<std::uint32_t> count(std::size_t(nv) + 1, 0);
-    for (Eigen::Index f = 0; f < nf; ++f)
-      for (int k = 0; k < 3; ++k) ++count[std::size_t(surface.F(f, k)) + 1];
-    const std::uint32_t base = std::uint32_t(m.vertex_faces.size());
-    for (Eigen::Index v = 0; v < nv; ++v) count[std::size_t(v) + 1] += count[std::size_t(v)];
-    m.vertex_faces.resize(m.vertex_faces.size() + 3 * std::size_t(nf));
-    std::vector<std::uint32_t> fill(count.begin(), count.end() - 1);
-    for (Eigen::Index f = 0; f < nf; ++f)  // ascending face order within each vertex
-      for (int k = 0; k < 3; ++k)
-        m.vertex_faces[base + fill[std::size_t(surface.F(f, k))]++] =
-            openvdb::Int32(offset + std::size_t(f));
-    for (Eigen::Index v = 0; v < nv; ++v)
-      m.vertex_faces_begin.push_back(base + count[std::size_t(v) + 1]);
-  }
-
-  // This surface's own narrow band, in the same index space.
+  // This surface's own narrow band, in the same index space. Computed before anything is
+  // stored, so that a failure here leaves the part as it was.
   std::vector<openvdb::Vec3d> points(static_cast<std::size_t>(nv));
   for (Eigen::Index v = 0; v < nv; ++v)
-    points[std::size_t(v)] =
-        m.transform->worldToIndex(openvdb::Vec3d(surface.V(v, 0), surface.V(v, 1), surface.V(v, 2)));
+    points[std::size_t(v)] = m.transform->worldToIndex(
+        openvdb::Vec3d(surface.V(v, 0), surface.V(v, 1), surface.V(v, 2)));
   const SurfaceAdapter adapter{&points, &surface.F};
   Int32Grid new_index(kNoIndex);
   FloatGrid::Ptr new_dist = openvdb::tools::meshToVolume<FloatGrid>(
@@ -272,6 +264,36 @@ void PrintedPart::add_surface(const TriangleMesh& surface, const Points3& growth
                         }
                       });
   }
+
+  // Store the triangles with their global indices offset..offset+nf-1.
+  m.triangles.reserve(offset + std::size_t(nf));
+  for (Eigen::Index f = 0; f < nf; ++f) {
+    StoredTriangle t;
+    t.a = surface.V.row(surface.F(f, 0)).transpose();
+    t.b = surface.V.row(surface.F(f, 1)).transpose();
+    t.c = surface.V.row(surface.F(f, 2)).transpose();
+    t.normal = growth_normals.row(f).transpose();
+    for (int k = 0; k < 3; ++k)
+      t.vertex[std::size_t(k)] = std::uint32_t(vertex_offset + std::size_t(surface.F(f, k)));
+    m.triangles.push_back(t);
+  }
+  // Vertex -> faces for this surface's vertices, appended to the CSR.
+  {
+    std::vector<std::size_t> count(std::size_t(nv) + 1, 0);
+    for (Eigen::Index f = 0; f < nf; ++f)
+      for (int k = 0; k < 3; ++k) ++count[std::size_t(surface.F(f, k)) + 1];
+    const std::size_t base = m.vertex_faces.size();
+    for (Eigen::Index v = 0; v < nv; ++v) count[std::size_t(v) + 1] += count[std::size_t(v)];
+    m.vertex_faces.resize(m.vertex_faces.size() + 3 * std::size_t(nf));
+    std::vector<std::size_t> fill(count.begin(), count.end() - 1);
+    for (Eigen::Index f = 0; f < nf; ++f)  // ascending face order within each vertex
+      for (int k = 0; k < 3; ++k)
+        m.vertex_faces[base + fill[std::size_t(surface.F(f, k))]++] =
+            openvdb::Int32(offset + std::size_t(f));
+    for (Eigen::Index v = 0; v < nv; ++v)
+      m.vertex_faces_begin.push_back(base + count[std::size_t(v) + 1]);
+  }
+
   m.merge(new_dist->tree(), new_index.tree());
 }
 
@@ -326,9 +348,19 @@ void PrintedPart::Impl::merge(const FloatTree& new_dist, const Int32Tree& new_in
                     });
 }
 
+namespace {
+// Index-space coordinates that voxel coordinates (Int32) can hold, with room for the
+// neighbours; anything else (non-finite, or kilometres away) is beyond every band.
+bool addressable(const openvdb::Vec3d& ijk) {
+  constexpr double kLimit = 1 << 30;
+  return std::abs(ijk[0]) < kLimit && std::abs(ijk[1]) < kLimit && std::abs(ijk[2]) < kLimit;
+}
+}  // namespace
+
 double PrintedPart::sampled_distance(const Eigen::Vector3d& p) const {
   const Impl& m = *impl_;
   const openvdb::Vec3d ijk = m.transform->worldToIndex(openvdb::Vec3d(p.x(), p.y(), p.z()));
+  if (!addressable(ijk)) return m.options.band;
   openvdb::tree::ValueAccessor<const FloatTree, false> acc(m.dist->tree());
   float value = m.background;
   const bool any_active = openvdb::tools::BoxSampler::sample(acc, ijk, value);
@@ -340,8 +372,8 @@ Thickness PrintedPart::exact_distance(const Eigen::Vector3d& p) const { return i
 
 Thickness PrintedPart::Impl::exact(const Vec3& p) const {
   const Thickness beyond{options.band, true};
-  if (!p.allFinite()) return beyond;
   const openvdb::Vec3d xyz = transform->worldToIndex(openvdb::Vec3d(p.x(), p.y(), p.z()));
+  if (!addressable(xyz)) return beyond;
   const Coord centre = Coord::round(xyz);
 
   // The closest-triangle indices of the 3x3x3 voxels around p, without repeats.
@@ -359,24 +391,21 @@ Thickness PrintedPart::Impl::exact(const Vec3& p) const {
       }
   if (count == 0) return beyond;
 
-  // Step 1: the candidates themselves. Step 2: a descent from the best one of each surface.
-  // The answer is the minimum of (distance, index) over everything evaluated, so it does
-  // not depend on the order of evaluation.
+  // Step 1: the candidates themselves, in (distance, index) order. Step 2: a descent from
+  // each of them, stopping early where it joins a path already walked (the candidates are
+  // neighbours, so their descents mostly merge after a step or two). The answer is the
+  // minimum of (distance, index) over everything evaluated.
   std::array<Hit, 27> hits;
   Hit best;
   for (int i = 0; i < count; ++i) {
     hits[std::size_t(i)] = evaluate(p, candidates[std::size_t(i)]);
     if (hits[std::size_t(i)].better_than(best)) best = hits[std::size_t(i)];
   }
+  std::sort(hits.begin(), hits.begin() + count,
+            [](const Hit& x, const Hit& y) { return x.better_than(y); });
+  Walked walked;
   for (int i = 0; i < count; ++i) {
-    const Hit& h = hits[std::size_t(i)];
-    const std::uint32_t s = triangles[std::size_t(h.index)].surface;
-    bool best_of_surface = true;
-    for (int j = 0; j < count && best_of_surface; ++j)
-      best_of_surface = !(j != i && triangles[std::size_t(hits[std::size_t(j)].index)].surface == s &&
-                          hits[std::size_t(j)].better_than(h));
-    if (!best_of_surface) continue;
-    const Hit local = descend(p, h);
+    const Hit local = descend(p, hits[std::size_t(i)], walked);
     if (local.better_than(best)) best = local;
   }
 
@@ -395,13 +424,18 @@ Hit PrintedPart::Impl::evaluate(const Vec3& p, openvdb::Int32 t) const {
   return h;
 }
 
-// Moves to the best triangle sharing a vertex with the current one while that is better.
-// Each move strictly decreases (distance, index), so the descent ends.
-Hit PrintedPart::Impl::descend(const Vec3& p, Hit current) const {
+// Moves to the best triangle sharing a vertex with the current one while that is better,
+// and returns the last one. Each move strictly decreases (distance, index), so the descent
+// ends. A triangle already walked through (by this or an earlier descent of the same query)
+// ends the descent: from there on it would repeat a path whose triangles have all been
+// evaluated already; what it returns then is no better than what that path found.
+Hit PrintedPart::Impl::descend(const Vec3& p, Hit current, Walked& walked) const {
   for (;;) {
+    if (walked.contains(current.index)) return current;
+    walked.add(current.index);
     Hit next = current;
     for (const std::uint32_t v : triangles[std::size_t(current.index)].vertex)
-      for (std::uint32_t k = vertex_faces_begin[v]; k < vertex_faces_begin[v + 1]; ++k) {
+      for (std::size_t k = vertex_faces_begin[v]; k < vertex_faces_begin[v + 1]; ++k) {
         const openvdb::Int32 t = vertex_faces[k];
         if (t == current.index) continue;
         const Hit h = evaluate(p, t);
