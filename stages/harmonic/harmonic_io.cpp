@@ -2,15 +2,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "patch_meshes.h"
 #include "xdmf.h"
 
 namespace isolayer::harmonic {
 
 void write_layers(const std::filesystem::path& path, const std::vector<Layer>& layers, const h5::Provenance& prov) {
-  std::vector<std::int64_t> level, clipped, outside, v_off{0}, f_off{0}, faces;
-  std::vector<double> delta, normals, vertices, vertex_delta;
-  std::vector<std::int64_t> global_faces;
-  std::size_t clipped_count = 0, triangles = 0, emptied = 0;
+  std::vector<std::int64_t> level, clipped, outside;
+  std::vector<double> delta, normals, vertex_delta;
+  PatchMeshes meshes;
+  std::size_t clipped_count = 0, emptied = 0;
   for (const auto& l : layers) {
     level.push_back(l.level);
     delta.push_back(l.delta);
@@ -19,16 +20,8 @@ void write_layers(const std::filesystem::path& path, const std::vector<Layer>& l
     outside.push_back(static_cast<std::int64_t>(l.outside_before));
     clipped_count += l.clipped;
     emptied += l.clipped && l.mesh.F.rows() == 0;
-    for (Eigen::Index i = 0; i < l.mesh.V.rows(); ++i) vertices.insert(vertices.end(), {l.mesh.V(i, 0), l.mesh.V(i, 1), l.mesh.V(i, 2)});
-    const std::int64_t base = v_off.back();
-    for (Eigen::Index f = 0; f < l.mesh.F.rows(); ++f) {
-      faces.insert(faces.end(), {l.mesh.F(f, 0), l.mesh.F(f, 1), l.mesh.F(f, 2)});
-      global_faces.insert(global_faces.end(), {base + l.mesh.F(f, 0), base + l.mesh.F(f, 1), base + l.mesh.F(f, 2)});
-    }
+    meshes.append(l.mesh);
     vertex_delta.insert(vertex_delta.end(), static_cast<std::size_t>(l.mesh.V.rows()), l.delta);
-    triangles += static_cast<std::size_t>(l.mesh.F.rows());
-    v_off.push_back(static_cast<std::int64_t>(vertices.size() / 3));
-    f_off.push_back(static_cast<std::int64_t>(faces.size() / 3));
   }
   h5::Writer w(path, "layers");
   w.write("layers/level", level, "level index (into contours.h5 levels) of each layer patch");
@@ -36,15 +29,13 @@ void write_layers(const std::filesystem::path& path, const std::vector<Layer>& l
   w.write("layers/pca_normal", std::span<const double>(normals), {layers.size(), 3}, "PCA direction d_p of each patch (Eq. 6), towards growth");
   w.write("layers/clipped", clipped, "1 where the harmonic surface left the part and was clipped to it");
   w.write("layers/outside_vertices", outside, "vertices outside the part before clipping");
-  w.write_csr("mesh/vertices", vertices, 3, v_off, "layer mesh vertices (Eq. 7-9), patch by patch", "mm");
-  w.write_csr("mesh/faces", faces, 3, f_off, "layer triangles, vertex indices local to the patch");
-  const std::uint64_t nv = vertices.size() / 3, nf = global_faces.size() / 3;
-  w.write("view/faces", std::span<const std::int64_t>(global_faces), {nf, 3}, "layer triangles with global vertex indices (for viewers)");
+  meshes.write(w, "mesh", "layer mesh (Eq. 7-9)");
+  const std::uint64_t nv = meshes.vertex_count(), nf = meshes.face_count();
   w.write("view/vertex_delta", vertex_delta, "level δ of each vertex's layer (for viewers)", "mm");
   xdmf::write_sidecar(path, {{"layers", "Triangle", "view/faces", nf, 3, "mesh/vertices/data", nv, 3,
                               {{"delta", "view/vertex_delta", false, 1, nv}}}});
   nlohmann::json j;
-  j["harmonic"] = {{"layers", layers.size()}, {"triangles", triangles}, {"clipped_layers", clipped_count}, {"emptied_layers", emptied}};
+  j["harmonic"] = {{"layers", layers.size()}, {"triangles", meshes.face_count()}, {"clipped_layers", clipped_count}, {"emptied_layers", emptied}};
   w.attribute("", "report", j.dump());
   w.commit(prov);
 }

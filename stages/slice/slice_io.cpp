@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "patch_meshes.h"
 #include "xdmf.h"
 
 namespace isolayer::slice {
@@ -49,23 +50,17 @@ nlohmann::json slice_report(const Decomposition& c, const Decomposition& p, doub
 
 // One decomposition as datasets under `group`.
 void write_decomposition(h5::Writer& w, const std::string& g, const Decomposition& d, bool full) {
-  std::vector<double> vertices, thickness, ht, delta, level_delta, level_interval, level_min;
-  std::vector<std::int64_t> faces, v_off{0}, f_off{0}, h_off{0}, order, passes, boundary, clipped, rect, inter, global_faces;
+  std::vector<double> thickness, ht, delta, level_delta, level_interval, level_min;
+  std::vector<std::int64_t> h_off{0}, order, passes, boundary, clipped, rect, inter;
+  PatchMeshes meshes;
   for (const auto& p : d.patches) {
-    const std::int64_t base = v_off.back();
+    meshes.append(p.mesh);
     for (Eigen::Index v = 0; v < p.mesh.V.rows(); ++v) {
-      vertices.insert(vertices.end(), {p.mesh.V(v, 0), p.mesh.V(v, 1), p.mesh.V(v, 2)});
       thickness.push_back(p.thickness(v));
       passes.push_back(p.passes[static_cast<std::size_t>(v)]);
       boundary.push_back(p.on_boundary[static_cast<std::size_t>(v)]);
     }
-    for (Eigen::Index f = 0; f < p.mesh.F.rows(); ++f) {
-      faces.insert(faces.end(), {p.mesh.F(f, 0), p.mesh.F(f, 1), p.mesh.F(f, 2)});
-      global_faces.insert(global_faces.end(), {base + p.mesh.F(f, 0), base + p.mesh.F(f, 1), base + p.mesh.F(f, 2)});
-    }
     ht.insert(ht.end(), p.ht.data(), p.ht.data() + p.ht.size());
-    v_off.push_back(static_cast<std::int64_t>(vertices.size() / 3));
-    f_off.push_back(static_cast<std::int64_t>(faces.size() / 3));
     h_off.push_back(static_cast<std::int64_t>(ht.size()));
     order.push_back(p.order);
     delta.push_back(p.delta);
@@ -88,13 +83,11 @@ void write_decomposition(h5::Writer& w, const std::string& g, const Decompositio
   w.write(g + "/patches/clipped", clipped, "1 where the layer left the part and was clipped");
   w.write_csr(g + "/ht", ht, 1, h_off, "HT ratio (Eq. 1) at each boundary vertex, patch by patch");
   if (!full) return;
-  const std::uint64_t nv = vertices.size() / 3;
-  w.write_csr(g + "/mesh/vertices", vertices, 3, v_off, "layer vertices, patch by patch", "mm");
-  w.write_csr(g + "/mesh/faces", faces, 3, f_off, "layer triangles, local vertex indices");
+  const std::uint64_t nv = meshes.vertex_count();
+  meshes.write(w, g + "/mesh", "layer");
   w.write(g + "/mesh/thickness", std::span<const double>(thickness), {nv}, "signed distance to what was printed before", "mm");
   w.write(g + "/mesh/passes", std::span<const std::int64_t>(passes), {nv}, "sub-layer passes needed (Fig. 18)");
   w.write(g + "/mesh/on_boundary", std::span<const std::int64_t>(boundary), {nv}, "1 for boundary vertices");
-  w.write("view/faces", std::span<const std::int64_t>(global_faces), {global_faces.size() / 3, 3}, "global triangles (for viewers)");
 }
 
 }  // namespace
