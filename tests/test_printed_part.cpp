@@ -313,6 +313,37 @@ TEST(PrintedPart, CurvedLayersMatchBruteForce) {
             << " voxel for truth < 1 voxel); signs checked " << sign_checked << std::endl;
 }
 
+// Outside the band the per-surface trees answer: still exact, still signed, and the
+// supporting point is a point of the nearest triangle at that distance.
+TEST(PrintedPart, BeyondTheBandExactThroughTrees) {
+  PrintedPartOptions opt;
+  opt.voxel_size = 0.3;
+  opt.band = 0.9;
+  PrintedPart part(opt);
+  BruteForce bf;
+  add(part, &bf, layer_a());
+  add(part, &bf, layer_b());
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(-10, 40), h(-8, 12);
+  int beyond = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Vec3 p(u(rng), u(rng), h(rng));
+    const Truth truth = bf.query(p);
+    const Thickness t = part.exact_distance(p);
+    ASSERT_TRUE(t.found);
+    EXPECT_NEAR(std::abs(t.distance), truth.distance, 1e-9) << p.transpose();
+    EXPECT_NEAR((t.closest - p).norm(), truth.distance, 1e-9) << p.transpose();
+    if (truth.sign != 0) EXPECT_EQ(t.distance < 0 ? -1 : 1, truth.sign) << p.transpose();
+    if (truth.distance > opt.band + 1e-6) {
+      EXPECT_TRUE(t.beyond_band);
+      ++beyond;
+    }
+  }
+  EXPECT_GT(beyond, 200);
+  PrintedPart empty(opt);
+  EXPECT_FALSE(empty.exact_distance(Vec3(1, 2, 3)).found);
+}
+
 // The cap's pole is a fan of 60 slivers about 0.03 mm wide, much narrower than a voxel:
 // the 27 voxel indices alone miss the closest sliver (errors up to 0.05 mm were measured);
 // the descent over shared vertices finds it. Without shared vertices (an unwelded copy of
@@ -397,23 +428,27 @@ TEST(PrintedPart, BeyondBand) {
   }
   PrintedPart part(opt);
   add(part, nullptr, flat_square());
-  // 2.05 lies inside the grid's band (ceil(2.0 / 0.15) = 14 voxels = 2.1 mm) but beyond
-  // the requested band: reported as beyond.
-  for (const Vec3& p : {Vec3(0, 0, 2.05), Vec3(0, 0, 2.5), Vec3(0, 0, -3), Vec3(0, 0, 40),
-                       Vec3(100, 100, 0), Vec3(12.5, 0, 0), Vec3(-1e6, 3, 7)}) {
+  // Beyond the requested band (2.05 lies inside the grid's band of ceil(2.0 / 0.15) = 14
+  // voxels = 2.1 mm, but beyond 2.0) the per-surface trees answer, exactly and signed.
+  const double far_corner = std::hypot(1e6 - 10, 7.0);
+  for (const auto& [p, d] : std::vector<std::pair<Vec3, double>>{
+           {Vec3(0, 0, 2.05), 2.05}, {Vec3(0, 0, 2.5), 2.5}, {Vec3(0, 0, -3), -3},
+           {Vec3(0, 0, 40), 40}, {Vec3(100, 100, 0), std::sqrt(2.0) * 90}, {Vec3(12.5, 0, 0), 2.5},
+           {Vec3(-1e6, 3, 7), far_corner}}) {
     const Thickness t = part.exact_distance(p);
     EXPECT_TRUE(t.beyond_band) << p.transpose();
-    EXPECT_EQ(t.distance, opt.band) << p.transpose();
+    EXPECT_TRUE(t.found);
+    EXPECT_NEAR(t.distance, d, 1e-9 * std::max(1.0, std::abs(d))) << p.transpose();
     EXPECT_EQ(part.sampled_distance(p), opt.band) << p.transpose();
   }
   // Just inside.
   const Thickness in = part.exact_distance(Vec3(0, 0, 1.95));
   EXPECT_FALSE(in.beyond_band);
   EXPECT_NEAR(in.distance, 1.95, 1e-9);
-  // Non-finite queries do not crash.
-  EXPECT_TRUE(part.exact_distance(Vec3(std::nan(""), 0, 0)).beyond_band);
+  // Non-finite queries are refused, not answered.
+  EXPECT_THROW(part.exact_distance(Vec3(std::nan(""), 0, 0)), std::invalid_argument);
   EXPECT_EQ(part.sampled_distance(Vec3(std::nan(""), 0, 0)), opt.band);
-  EXPECT_TRUE(part.exact_distance(Vec3(1e300, 0, 0)).beyond_band);
+  EXPECT_TRUE(part.exact_distance(Vec3(1e300, 0, 0)).beyond_band);  // not addressable in the grid
   EXPECT_EQ(part.sampled_distance(Vec3(0, -1e300, 0)), opt.band);
   EXPECT_TRUE(part.exact_distance(Vec3(0, 0, INFINITY)).beyond_band);
 }

@@ -44,6 +44,7 @@
 // indices from neighbouring voxels beyond the first one or two voxels from the surface, so
 // that holds only approximately far from the surface; step 2 makes up for it.
 #include "printed_part.h"
+#include "surface_trees.h"
 
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Interpolation.h>
@@ -181,6 +182,7 @@ struct PrintedPart::Impl {
   FloatGrid::Ptr dist;
   Int32Grid::Ptr index;
   std::vector<StoredTriangle> triangles;
+  SurfaceTrees far;  // the same triangles, for queries outside the band
   // Vertex -> triangles of its surface, as one CSR over all surfaces' vertices.
   std::vector<std::size_t> vertex_faces_begin{0};
   std::vector<openvdb::Int32> vertex_faces;
@@ -188,6 +190,9 @@ struct PrintedPart::Impl {
   Hit evaluate(const Vec3& p, openvdb::Int32 t) const;
   Hit descend(const Vec3& p, Hit from, Walked& walked) const;
   Thickness exact(const Vec3& p) const;
+  Thickness beyond(const Vec3& p) const;
+  Thickness signed_answer(const Vec3& p, double d2, std::int64_t index, const Vec3& point,
+                          bool beyond_band) const;
   void merge(const FloatTree& new_dist, const Int32Tree& new_index);
 };
 
@@ -265,8 +270,8 @@ void PrintedPart::add_surface(const TriangleMesh& surface, const Points3& growth
                       });
   }
 
-  // Store the triangles with their global indices offset..offset+nf-1.
-  m.triangles.reserve(offset + std::size_t(nf));
+  // Store the triangles with their global indices offset..offset+nf-1 (no exact reserve:
+  // that would reallocate and copy every stored triangle on each call).
   for (Eigen::Index f = 0; f < nf; ++f) {
     StoredTriangle t;
     t.a = surface.V.row(surface.F(f, 0)).transpose();
@@ -295,6 +300,7 @@ void PrintedPart::add_surface(const TriangleMesh& surface, const Points3& growth
   }
 
   m.merge(new_dist->tree(), new_index.tree());
+  m.far.add(surface, std::int64_t(offset));
 }
 
 // Voxel-wise minimum of (distance, index) pairs. Each leaf of the new tree is merged into
@@ -370,10 +376,23 @@ double PrintedPart::sampled_distance(const Eigen::Vector3d& p) const {
 
 Thickness PrintedPart::exact_distance(const Eigen::Vector3d& p) const { return impl_->exact(p); }
 
+Thickness PrintedPart::Impl::signed_answer(const Vec3& p, double d2, std::int64_t index,
+                                           const Vec3& point, bool beyond_band) const {
+  const double d = std::sqrt(d2);
+  const bool below = (p - point).dot(triangles[std::size_t(index)].normal) < 0;
+  return {below ? -d : d, point, beyond_band, true};
+}
+
+Thickness PrintedPart::Impl::beyond(const Vec3& p) const {
+  if (far.empty()) return {options.band, Vec3::Zero(), true, false};
+  const NearestTriangle n = far.nearest(p);
+  return signed_answer(p, n.squared_distance, n.index, n.point, true);
+}
+
 Thickness PrintedPart::Impl::exact(const Vec3& p) const {
-  const Thickness beyond{options.band, true};
+  if (!p.allFinite()) throw std::invalid_argument("PrintedPart::exact_distance: non-finite point");
   const openvdb::Vec3d xyz = transform->worldToIndex(openvdb::Vec3d(p.x(), p.y(), p.z()));
-  if (!addressable(xyz)) return beyond;
+  if (!addressable(xyz)) return beyond(p);
   const Coord centre = Coord::round(xyz);
 
   // The closest-triangle indices of the 3x3x3 voxels around p, without repeats.
@@ -389,7 +408,7 @@ Thickness PrintedPart::Impl::exact(const Vec3& p) const {
             candidates.begin() + count)
           candidates[std::size_t(count++)] = t;
       }
-  if (count == 0) return beyond;
+  if (count == 0) return beyond(p);
 
   // Step 1: the candidates themselves, in (distance, index) order. Step 2: a descent from
   // each of them, stopping early where it joins a path already walked (the candidates are
@@ -409,10 +428,9 @@ Thickness PrintedPart::Impl::exact(const Vec3& p) const {
     if (local.better_than(best)) best = local;
   }
 
-  const double d = std::sqrt(best.d2);
-  if (!(d <= options.band)) return beyond;
-  const bool below = (p - best.point).dot(triangles[std::size_t(best.index)].normal) < 0;
-  return {below ? -d : d, false};
+  // Beyond the band a triangle outside the 27 voxels' candidates may be closer.
+  if (!(std::sqrt(best.d2) <= options.band)) return beyond(p);
+  return signed_answer(p, best.d2, best.index, best.point, false);
 }
 
 Hit PrintedPart::Impl::evaluate(const Vec3& p, openvdb::Int32 t) const {

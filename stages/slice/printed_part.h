@@ -12,12 +12,14 @@ namespace isolayer::slice {
 
 struct PrintedPartOptions {
   double voxel_size = 0.15;  // mm; the default ties it to τ_l (half of it)
-  double band = 2.0;         // mm: distances are exact up to this, "at least band" beyond
+  double band = 2.0;         // mm: the grid answers up to this; beyond it a tree search does
 };
 
 struct Thickness {
   double distance = 0;  // signed: negative where the point lies below (inside) printed material
-  bool beyond_band = false;  // farther than the band from anything printed: distance = band
+  Eigen::Vector3d closest = Eigen::Vector3d::Zero();  // the supporting point q' (Fig. 14)
+  bool beyond_band = false;  // outside the grid's band: answered by the per-surface trees
+  bool found = false;        // false only when nothing is printed yet
 };
 
 class PrintedPart {
@@ -35,8 +37,8 @@ class PrintedPart {
   // Trilinear sample of the grid (unsigned; about half a voxel off near the surface).
   double sampled_distance(const Eigen::Vector3d& p) const;
   // The exact distance to the nearest printed triangle, found through the closest-triangle
-  // indices stored in the voxel containing p and its neighbours; signed by the side of that
-  // triangle (negative below it).
+  // indices stored in the voxel containing p and its neighbours, or, outside the band, by
+  // the per-surface AABB trees; signed by the side of that triangle (negative below it).
   Thickness exact_distance(const Eigen::Vector3d& p) const;
 
   std::size_t triangle_count() const;
