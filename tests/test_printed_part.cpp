@@ -450,7 +450,7 @@ TEST(PrintedPart, BeyondBand) {
   EXPECT_EQ(part.sampled_distance(Vec3(std::nan(""), 0, 0)), opt.band);
   EXPECT_TRUE(part.exact_distance(Vec3(1e300, 0, 0)).beyond_band);  // not addressable in the grid
   EXPECT_EQ(part.sampled_distance(Vec3(0, -1e300, 0)), opt.band);
-  EXPECT_TRUE(part.exact_distance(Vec3(0, 0, INFINITY)).beyond_band);
+  EXPECT_THROW(part.exact_distance(Vec3(0, 0, INFINITY)), std::invalid_argument);
 }
 
 // ---- (4) incremental adding ----

@@ -61,8 +61,11 @@ std::vector<LayerPatch> build_level(const contours::Level& level, const harmonic
 void measure(std::vector<LayerPatch>& patches, const PrintedPart& printed) {
   for (auto& p : patches) {
     p.thickness.resize(p.mesh.V.rows());
+    p.support.resize(p.mesh.V.rows(), 3);
     tbb::parallel_for(Eigen::Index{0}, p.mesh.V.rows(), [&](Eigen::Index v) {
-      p.thickness(v) = printed.exact_distance(p.mesh.V.row(v).transpose()).distance;
+      const Thickness t = printed.exact_distance(p.mesh.V.row(v).transpose());
+      p.thickness(v) = t.distance;
+      p.support.row(v) = t.closest.transpose();
     });
   }
 }

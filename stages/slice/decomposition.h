@@ -34,6 +34,7 @@ struct LayerPatch {
   TriangleMesh mesh;
   std::vector<bool> on_boundary;
   Eigen::VectorXd thickness;   // per vertex: signed distance to what was printed before
+  Points3 support;             // per vertex: its supporting point q', the closest printed point (Fig. 14)
   std::vector<int> passes;     // per vertex: ceil(τ / τ_u) where τ > τ_u, else 1
   Eigen::VectorXd ht;          // per boundary vertex, in mesh order: δ_H / mean thickness (Eq. 1)
   bool clipped = false;

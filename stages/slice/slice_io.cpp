@@ -50,15 +50,18 @@ nlohmann::json slice_report(const Decomposition& c, const Decomposition& p, doub
 
 // One decomposition as datasets under `group`.
 void write_decomposition(h5::Writer& w, const std::string& g, const Decomposition& d, bool full) {
-  std::vector<double> thickness, ht, delta, level_delta, level_interval, level_min;
-  std::vector<std::int64_t> h_off{0}, order, passes, boundary, clipped, rect, inter;
+  std::vector<double> thickness, support, ht, delta, level_delta, level_interval, level_min, vertex_delta;
+  std::vector<std::int64_t> h_off{0}, order, passes, boundary, clipped, rect, inter, vertex_order;
   PatchMeshes meshes;
   for (const auto& p : d.patches) {
     meshes.append(p.mesh);
     for (Eigen::Index v = 0; v < p.mesh.V.rows(); ++v) {
       thickness.push_back(p.thickness(v));
+      support.insert(support.end(), {p.support(v, 0), p.support(v, 1), p.support(v, 2)});
       passes.push_back(p.passes[static_cast<std::size_t>(v)]);
       boundary.push_back(p.on_boundary[static_cast<std::size_t>(v)]);
+      vertex_delta.push_back(p.delta);
+      vertex_order.push_back(p.order);
     }
     ht.insert(ht.end(), p.ht.data(), p.ht.data() + p.ht.size());
     h_off.push_back(static_cast<std::int64_t>(ht.size()));
@@ -86,8 +89,12 @@ void write_decomposition(h5::Writer& w, const std::string& g, const Decompositio
   const std::uint64_t nv = meshes.vertex_count();
   meshes.write(w, g + "/mesh", "layer");
   w.write(g + "/mesh/thickness", std::span<const double>(thickness), {nv}, "signed distance to what was printed before", "mm");
+  w.write(g + "/mesh/support", std::span<const double>(support), {nv, 3},
+          "each vertex's supporting point q': the closest point of what was printed before (Fig. 14)", "mm");
   w.write(g + "/mesh/passes", std::span<const std::int64_t>(passes), {nv}, "sub-layer passes needed (Fig. 18)");
   w.write(g + "/mesh/on_boundary", std::span<const std::int64_t>(boundary), {nv}, "1 for boundary vertices");
+  w.write("view/vertex_delta", vertex_delta, "level δ of each vertex's layer patch (for viewers)", "mm");
+  w.write("view/vertex_order", vertex_order, "print order position of each vertex's layer patch (for viewers)");
 }
 
 }  // namespace
@@ -104,8 +111,37 @@ void write_slice(const std::filesystem::path& path, const Decomposition& curved,
     nf += static_cast<std::uint64_t>(p.mesh.F.rows());
   }
   xdmf::write_sidecar(path, {{"layers", "Triangle", "view/faces", nf, 3, "curved/mesh/vertices/data", nv, 3,
-                              {{"thickness", "curved/mesh/thickness", false, 1, nv}, {"passes", "curved/mesh/passes", false, 1, nv, true}}}});
+                              {{"thickness", "curved/mesh/thickness", false, 1, nv},
+                               {"passes", "curved/mesh/passes", false, 1, nv, true},
+                               {"delta", "view/vertex_delta", false, 1, nv},
+                               {"order", "view/vertex_order", false, 1, nv, true}}}});
   w.commit(prov);
+}
+
+SliceLayers read_slice_layers(const std::filesystem::path& path) {
+  h5::Reader r(path);
+  r.validate("slice");
+  const auto V = r.read_matrix<double>("curved/mesh/vertices/data");
+  const auto v_off = r.read_ints("curved/mesh/vertices/offsets").data;
+  const auto F = r.read_matrix<int>("curved/mesh/faces/data");
+  const auto f_off = r.read_ints("curved/mesh/faces/offsets").data;
+  const auto order = r.read_ints("curved/patches/order").data;
+  SliceLayers layers;
+  layers.delta = r.read_doubles("curved/patches/delta").data;
+  layers.meshes.resize(order.size());
+  const auto thickness = r.read_doubles("curved/mesh/thickness").data;
+  const auto support = r.read_matrix<double>("curved/mesh/support");
+  const auto boundary = r.read_ints("curved/mesh/on_boundary").data;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    layers.order.push_back(static_cast<int>(order[i]));
+    layers.meshes[i].V = V.middleRows(v_off[i], v_off[i + 1] - v_off[i]);
+    layers.meshes[i].F = F.middleRows(f_off[i], f_off[i + 1] - f_off[i]);
+    const auto n = v_off[i + 1] - v_off[i];
+    layers.thickness.push_back(Eigen::Map<const Eigen::VectorXd>(thickness.data() + v_off[i], n));
+    layers.support.push_back(support.middleRows(v_off[i], n));
+    layers.on_boundary.emplace_back(boundary.begin() + v_off[i], boundary.begin() + v_off[i + 1]);
+  }
+  return layers;
 }
 
 }  // namespace isolayer::slice

@@ -1,5 +1,6 @@
 #include "shapes.h"
 
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -95,6 +96,39 @@ TriangleMesh tube(double r_in, double r_out, double h, int segments, int rings) 
   line(p, r_out, h, r_in, h, across, false);  // top annulus
   line(p, r_in, h, r_in, 0, rings, false);    // inner wall down
   return revolve(p, segments);
+}
+
+TriangleMesh disk(double r, int rings) {
+  std::vector<Eigen::Vector3d> v{Eigen::Vector3d::Zero()};
+  std::vector<std::array<int, 3>> f;
+  int previous = 0;  // first vertex of ring i - 1
+  for (int i = 1; i <= rings; ++i) {
+    const int start = static_cast<int>(v.size()), n = 6 * i, m = i == 1 ? 1 : 6 * (i - 1);
+    for (int j = 0; j < n; ++j) {
+      const double a = 2 * M_PI * j / n;
+      v.emplace_back(r * i / rings * std::cos(a), r * i / rings * std::sin(a), 0);
+    }
+    // Zip ring i - 1 (m points) and ring i (n points) by angle.
+    int a = 0, b = 0;
+    while (a < (i == 1 ? 0 : m) || b < n) {
+      const double ta = i == 1 ? 1e9 : double(a + 1) / m, tb = double(b + 1) / n;
+      const int pa = previous + a % m, pb = start + b % n;
+      if (tb <= ta) {
+        f.push_back({pa, pb, start + (b + 1) % n});
+        ++b;
+      } else {
+        f.push_back({pa, start + b % n, previous + (a + 1) % m});
+        ++a;
+      }
+    }
+    previous = start;
+  }
+  TriangleMesh mesh;
+  mesh.V.resize(static_cast<Eigen::Index>(v.size()), 3);
+  for (std::size_t i = 0; i < v.size(); ++i) mesh.V.row(static_cast<Eigen::Index>(i)) = v[i].transpose();
+  mesh.F.resize(static_cast<Eigen::Index>(f.size()), 3);
+  for (std::size_t i = 0; i < f.size(); ++i) mesh.F.row(static_cast<Eigen::Index>(i)) << f[i][0], f[i][1], f[i][2];
+  return mesh;
 }
 
 TriangleMesh box(double x0, double y0, double z0, double x1, double y1, double z1) {

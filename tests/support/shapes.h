@@ -26,6 +26,10 @@ TriangleMesh tube(double r_in, double r_out, double h, int segments, int rings);
 // Axis-aligned box [x0,x1]×[y0,y1]×[z0,z1].
 TriangleMesh box(double x0, double y0, double z0, double x1, double y1, double z1);
 
+// An open disk of radius r in the plane z = 0 (counter-clockwise seen from +z), made of
+// `rings` concentric rings of 6i vertices each: nearly equilateral triangles of edge r/rings.
+TriangleMesh disk(double r, int rings);
+
 // Meshes concatenated (several bodies in one mesh).
 TriangleMesh combined(const TriangleMesh& a, const TriangleMesh& b);
 

@@ -1,0 +1,10 @@
+# The path stage (Section 3): algorithm library, artefact I/O, thin main.
+add_library(isolayer_path STATIC rings.cpp ring_order.cpp orientation.cpp path.cpp)
+target_include_directories(isolayer_path PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(isolayer_path PUBLIC isolayer_common isolayer_contours)
+
+add_library(isolayer_path_io STATIC path_io.cpp)
+target_link_libraries(isolayer_path_io PUBLIC isolayer_path)
+
+add_executable(isolayer-path main.cpp)
+target_link_libraries(isolayer-path PRIVATE isolayer_path_io isolayer_slice_io nlohmann_json::nlohmann_json)

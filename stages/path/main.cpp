@@ -1,0 +1,125 @@
+// isolayer-path slice.h5 -o path.h5: Section 3 on every final layer patch: contour-parallel
+// rings of the in-layer geodesic distance (Fig. 13) ordered into few strokes, the nozzle axis
+// from each point's supporting point smoothed along the stroke (Fig. 14-16), thickness and
+// the material feed of Eq. 12, and sub-layer passes where the layer is thicker than τ_u (Fig. 18).
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "error.h"
+#include "log.h"
+#include "parallel_each.h"
+#include "path.h"
+#include "path_io.h"
+#include "slice_io.h"
+#include "stage_cli.h"
+
+using namespace isolayer;
+
+namespace {
+
+std::vector<ParamSpec> path_params() {
+  return {
+      number_param("spacing_mm", 0.5, 0.0, 100.0, "mm", "largest distance between consecutive points of a stroke", true),
+      optional_number_param("link_max_mm", 0.0, 100.0, "mm",
+                            "longest ring-to-ring transition printed instead of a travel (default: 2 process.step_over_mm)", true),
+      optional_number_param("seam_shift_mm", 0.0, 1000.0, "mm",
+                            "arc by which each ring's start moves along from the previous ring's end (default: process.step_over_mm)"),
+      integer_param("smoothing_points", 2, 0, 50, "axes averaged either side of a point (Fig. 15: 2)"),
+      number_param("heat_time_factor", 1.0, 0.0, 100.0, "", "heat method diffusion time t = factor · h² for the in-layer distance", true),
+  };
+}
+
+path::PathOptions options_from(const StageContext& ctx) {
+  path::PathOptions o;
+  o.step_over = ctx.process.number("step_over_mm");
+  o.tau_min = ctx.process.number("tau_min_mm");
+  o.tau_max = ctx.process.number("tau_max_mm");
+  o.filament_diameter = ctx.process.number("filament_diameter_mm");
+  o.smoothing_half_window = static_cast<int>(ctx.params.integer("smoothing_points"));
+  o.order.spacing = ctx.params.number("spacing_mm");
+  o.order.link_max = ctx.params.optional_number("link_max_mm").value_or(2 * o.step_over);
+  o.order.seam_shift = ctx.params.optional_number("seam_shift_mm").value_or(o.step_over);
+  o.geodesics.time_factor = ctx.params.number("heat_time_factor");
+  return o;
+}
+
+// Where the nozzle is taken to come from for a patch: a point circling the patch's centroid
+// by the golden angle from one print position to the next, so that the outer rings' seams
+// of successive layers do not stack into one line (and patches plan independently).
+Eigen::Vector3d approach_point(const TriangleMesh& mesh, int order) {
+  const Eigen::Vector3d c = mesh.V.colwise().mean().transpose();
+  const double radius = 1e3 + (mesh.V.rowwise() - c.transpose()).rowwise().norm().maxCoeff();
+  const double angle = 2.399963229728653 * order;
+  return c + radius * Eigen::Vector3d(std::cos(angle), std::sin(angle), 0);
+}
+
+nlohmann::json report(const std::vector<path::PatchStatistics>& st, const path::Toolpath& tp) {
+  path::PatchStatistics t;
+  for (const auto& s : st) {
+    t.points += s.points, t.strokes += s.strokes, t.links += s.links, t.rings += s.rings;
+    t.thickness_in_bounds += s.thickness_in_bounds, t.degenerate_axes += s.degenerate_axes, t.length += s.length;
+    t.max_turn_raw = std::max(t.max_turn_raw, s.max_turn_raw);
+    t.max_turn_smoothed = std::max(t.max_turn_smoothed, s.max_turn_smoothed);
+  }
+  std::size_t sub_passes = 0;
+  for (const auto& p : tp.passes) sub_passes += p.pass < p.pass_count;
+  const double deg = 180 / M_PI;
+  nlohmann::json j;
+  j["path"] = {{"length_mm", t.length},
+               {"points", t.points},
+               {"passes", tp.passes.size()},
+               {"sub_layer_passes", sub_passes},
+               {"strokes", t.strokes},
+               {"travels", t.strokes},  // one travel leads to every stroke
+               {"links", t.links},
+               {"rings", t.rings},
+               {"fraction_thickness_in_bounds", t.points ? double(t.thickness_in_bounds) / double(t.points) : 1.0},
+               {"degenerate_axes", t.degenerate_axes},
+               {"max_axis_turn_deg", {{"raw", t.max_turn_raw * deg}, {"smoothed", t.max_turn_smoothed * deg}}}};
+  return j;
+}
+
+void run(const StageContext& ctx) {
+  const slice::SliceLayers layers = slice::read_slice_layers(ctx.inputs.at(0));
+  const path::PathOptions o = options_from(ctx);
+  if (!(o.tau_min < o.tau_max)) throw InputError("process.tau_min_mm must be below process.tau_max_mm");
+  const std::size_t n = layers.meshes.size();
+  // Print order: by order position, then by patch index (stable for equal positions).
+  std::vector<std::size_t> by_order(n);
+  std::iota(by_order.begin(), by_order.end(), std::size_t{0});
+  std::stable_sort(by_order.begin(), by_order.end(), [&](std::size_t a, std::size_t b) { return layers.order[a] < layers.order[b]; });
+  const int first_order = n ? layers.order[by_order.front()] : 0;
+  std::vector<std::vector<path::Pass>> planned(n);
+  std::vector<path::PatchStatistics> stats(n);
+  Progress progress("path", static_cast<long>(n));
+  parallel_each(
+      n,
+      [&](std::size_t k) {
+        const std::size_t i = by_order[k];
+        path::LayerPatchView view{layers.order[i], layers.delta[i], static_cast<int>(i), &layers.meshes[i],
+                                  &layers.on_boundary[i], &layers.support[i], layers.order[i] == first_order};
+        if (layers.meshes[i].F.rows() > 0)
+          planned[k] = path::plan_patch(view, approach_point(layers.meshes[i], layers.order[i]), o, &stats[k]);
+        progress.step();
+      },
+      [&](std::size_t k) { return "layer patch " + std::to_string(by_order[k]); });
+  path::Toolpath tp;
+  for (auto& passes : planned)
+    for (auto& p : passes) tp.passes.push_back(std::move(p));
+  const nlohmann::json j = report(stats, tp);
+  log_line(std::to_string(tp.passes.size()) + " passes, " + std::to_string(j["path"]["strokes"].get<std::size_t>()) +
+           " strokes, " + std::to_string(j["path"]["points"].get<std::size_t>()) + " points, " +
+           std::to_string(static_cast<long>(j["path"]["length_mm"].get<double>())) + " mm");
+  path::write_path(ctx.output, tp, j.dump(), ctx.provenance());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return stage_main(argc, argv,
+                    {"path", "Contour-parallel multi-axis toolpaths with nozzle axes and material feed (Section 3, Eq. 12)",
+                     {"SLICE.h5"}, path_params(), run});
+}

@@ -1,0 +1,128 @@
+#include "path.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "orientation.h"
+
+namespace isolayer::path {
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+// Per point of a raw stroke: the layer point q, the offset q - q', the thickness and passes.
+struct PointPlan {
+  Vec3 q, offset, axis;
+  double tau = 0;
+  int passes = 1;  // n = ceil(τ / τ_u) where τ > τ_u (Fig. 18)
+  bool link = false;
+};
+
+std::vector<PointPlan> plan_points(const RawStroke& s, const LayerPatchView& patch, const PathOptions& o,
+                                   PatchStatistics& st) {
+  std::vector<PointPlan> out(s.points.size());
+  for (std::size_t i = 0; i < s.points.size(); ++i) {
+    PointPlan& p = out[i];
+    p.q = s.points[i];
+    p.offset = s.carried[i];
+    p.tau = p.offset.norm();
+    p.link = s.link[i];
+    if (patch.on_base || !(p.tau > 1e-9)) {
+      if (!patch.on_base) ++st.degenerate_axes;
+      p.axis = Vec3::UnitZ();
+    } else {
+      p.axis = p.offset / p.tau;
+    }
+    p.passes = p.tau > o.tau_max ? static_cast<int>(std::ceil(p.tau / o.tau_max - 1e-9)) : 1;
+  }
+  return out;
+}
+
+// Pass j of n (1-based, top-aligned: the last pass is the layer itself everywhere, pass j
+// only where a point needs at least n - j + 1 passes). A point needing m passes prints its
+// k-th, k = m - (n - j), at q' + (k / m)(q - q') with thickness τ / m.
+void add_pass_strokes(const std::vector<PointPlan>& points, int j, int n, Pass& pass) {
+  Stroke cur;
+  const auto flush = [&] {
+    if (cur.size() >= 2) pass.strokes.push_back(std::move(cur));
+    cur = Stroke{};
+  };
+  for (const PointPlan& p : points) {
+    const int k = p.passes - (n - j);
+    if (k < 1) {
+      flush();
+      continue;
+    }
+    const double f = double(k) / p.passes;
+    cur.positions.push_back(p.q - (1 - f) * p.offset);
+    cur.axes.push_back(p.axis);
+    cur.thickness.push_back(p.tau / p.passes);
+    cur.linked.push_back(cur.positions.size() > 1 && p.link);
+  }
+  flush();
+}
+
+}  // namespace
+
+void assign_extrusion(Stroke& s, double step_over, double filament_diameter) {
+  const double r = filament_diameter / 2;
+  const double per_mm3 = 1.0 / (M_PI * r * r);
+  s.extrusion.assign(s.size(), 0.0);
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    const double ds = (s.positions[i] - s.positions[i - 1]).norm();
+    const double tau = 0.5 * (s.thickness[i] + s.thickness[i - 1]);
+    s.extrusion[i] = step_over * tau * ds * per_mm3;  // Eq. 12
+  }
+}
+
+std::vector<Pass> plan_patch(const LayerPatchView& patch, const Vec3& start, const PathOptions& o,
+                             PatchStatistics* statistics) {
+  PatchStatistics local;
+  PatchStatistics& st = statistics ? *statistics : local;
+  st = PatchStatistics{};
+  const TriangleMesh& mesh = *patch.mesh;
+  if (patch.support->rows() != mesh.V.rows() || patch.on_boundary->size() != std::size_t(mesh.V.rows()))
+    throw std::invalid_argument("plan_patch: patch " + std::to_string(patch.index) +
+                                ": per-vertex data does not match the mesh");
+  const Points3 offset = mesh.V - *patch.support;
+  const Eigen::VectorXd distance = boundary_distance(mesh, *patch.on_boundary, o.geodesics);
+  const std::vector<Ring> ring_list = rings(mesh, distance, offset, {o.step_over, o.geodesics});
+  st.rings = ring_list.size();
+  const std::vector<RawStroke> raw = order_rings(ring_list, start, o.order);
+
+  std::vector<std::vector<PointPlan>> planned;
+  int n = 1;
+  for (const RawStroke& s : raw) {
+    planned.push_back(plan_points(s, patch, o, st));
+    for (const PointPlan& p : planned.back()) n = std::max(n, p.passes);
+  }
+  std::vector<Pass> passes;
+  for (int j = 1; j <= n; ++j) {
+    Pass pass;
+    pass.order = patch.order;
+    pass.delta = patch.delta;
+    pass.patch = patch.index;
+    pass.pass = j;
+    pass.pass_count = n;
+    for (const auto& points : planned) add_pass_strokes(points, j, n, pass);
+    for (Stroke& s : pass.strokes) {
+      st.max_turn_raw = std::max(st.max_turn_raw, max_turn_angle(s.axes));
+      s.axes = smoothed_axes(s.axes, o.smoothing_half_window);
+      st.max_turn_smoothed = std::max(st.max_turn_smoothed, max_turn_angle(s.axes));
+      assign_extrusion(s, o.step_over, o.filament_diameter);
+      st.points += s.size();
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        if (s.thickness[i] >= o.tau_min - 1e-9 && s.thickness[i] <= o.tau_max + 1e-9) ++st.thickness_in_bounds;
+        if (i > 0 && s.linked[i] && !s.linked[i - 1]) ++st.links;  // a transition, however many points it has
+        if (i > 0) st.length += (s.positions[i] - s.positions[i - 1]).norm();
+      }
+    }
+    st.strokes += pass.strokes.size();
+    if (!pass.strokes.empty()) passes.push_back(std::move(pass));
+  }
+  return passes;
+}
+
+}  // namespace isolayer::path

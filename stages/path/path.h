@@ -1,0 +1,53 @@
+#pragma once
+// Section 3 for one layer patch: the rings (Fig. 13) ordered into strokes, per point the
+// nozzle axis from the supporting point (Fig. 14) smoothed along the stroke (Fig. 15), the
+// thickness and the material feed of Eq. 12; where the layer is thicker than τ_u, the
+// sub-layer passes of Fig. 18.
+#include <Eigen/Core>
+#include <vector>
+
+#include "mesh.h"
+#include "ring_order.h"
+#include "rings.h"
+#include "toolpath.h"
+
+namespace isolayer::path {
+
+struct PathOptions {
+  double step_over = 1.0;           // s_d
+  double tau_min = 0.3;             // τ_l
+  double tau_max = 1.0;             // τ_u: thicker points are printed in passes
+  double filament_diameter = 1.75;  // 2 r_m (Eq. 12)
+  int smoothing_half_window = 2;    // Fig. 15: two before, two after
+  RingOrderOptions order;
+  HeatGeodesicsOptions geodesics;
+};
+
+// One layer patch as the slice stage left it.
+struct LayerPatchView {
+  int order = 0;
+  double delta = 0;
+  int index = 0;  // the patch's index in slice.h5
+  const TriangleMesh* mesh = nullptr;
+  const std::vector<bool>* on_boundary = nullptr;
+  const Points3* support = nullptr;  // per vertex: the supporting point q'
+  bool on_base = false;  // the first layer, printed on the bed: the axis is +Z
+};
+
+struct PatchStatistics {
+  std::size_t points = 0, strokes = 0, links = 0, rings = 0;
+  std::size_t thickness_in_bounds = 0;  // points whose pass thickness lies in [τ_l, τ_u]
+  std::size_t degenerate_axes = 0;      // q' = q: no direction; +Z used
+  double max_turn_raw = 0, max_turn_smoothed = 0;  // radians between consecutive axes
+  double length = 0;
+};
+
+// The passes of one patch, in print order (lower sub-layers first, the layer itself last).
+// `start` is where the nozzle comes from; the result's last point is where it ends.
+std::vector<Pass> plan_patch(const LayerPatchView& patch, const Eigen::Vector3d& start, const PathOptions& options,
+                             PatchStatistics* statistics = nullptr);
+
+// Eq. 12: the filament ΔE = s_d τ Δs / (π r_m²) of each segment, τ the mean of its ends'.
+void assign_extrusion(Stroke& stroke, double step_over, double filament_diameter);
+
+}  // namespace isolayer::path

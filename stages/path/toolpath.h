@@ -1,0 +1,33 @@
+#pragma once
+// The path stage's result in memory (Section 3): per layer patch and sub-layer pass, the
+// strokes the nozzle prints without stopping, and for every point its position, nozzle axis,
+// thickness and material feed (Eq. 12). Between two strokes of a pass, and between passes,
+// the nozzle travels (the post stage adds retraction and lift).
+#include <Eigen/Core>
+#include <vector>
+
+namespace isolayer::path {
+
+struct Stroke {
+  std::vector<Eigen::Vector3d> positions;  // nozzle tip, mm, part frame (base plane z = 0)
+  std::vector<Eigen::Vector3d> axes;       // unit nozzle axis, from the supporting point q' to q (Fig. 14)
+  std::vector<double> thickness;           // τ at the point (this pass's share), mm
+  std::vector<double> extrusion;           // ΔE of the segment ending at the point (Eq. 12), mm of filament; 0 at the first
+  std::vector<bool> linked;  // the segment ending at the point is a ring-to-ring transition (printed)
+  std::size_t size() const { return positions.size(); }
+};
+
+struct Pass {
+  int order = 0;       // print order position: strictly increasing level, patches of one level share it
+  double delta = 0;    // δ* of the layer, mm
+  int patch = 0;       // the layer patch's index in slice.h5
+  int pass = 1;        // j of n (1-based), Fig. 18
+  int pass_count = 1;  // n
+  std::vector<Stroke> strokes;  // in print order; a travel joins consecutive strokes
+};
+
+struct Toolpath {
+  std::vector<Pass> passes;  // in print order
+};
+
+}  // namespace isolayer::path

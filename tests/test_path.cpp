@@ -1,0 +1,195 @@
+// The path stage (Section 3): rings, orientation, Eq. 12 and sub-layer passes on layers with
+// known answers, and the path artefact's round trip.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "cli.h"
+#include "mesh_geometry.h"
+#include "orientation.h"
+#include "path.h"
+#include "path_io.h"
+#include "printed_part.h"
+#include "shapes.h"
+
+using namespace isolayer;
+using Vec3 = Eigen::Vector3d;
+
+namespace {
+
+struct Layer {
+  TriangleMesh mesh;
+  std::vector<bool> on_boundary;
+  Points3 support;
+};
+
+// A disk of radius r at height z, each vertex supported by `support_of(vertex)`.
+template <class F>
+Layer disk_layer(double r, int rings, double z, F support_of) {
+  Layer l;
+  l.mesh = test::disk(r, rings);
+  l.mesh.V.col(2).array() += z;
+  l.on_boundary.assign(std::size_t(l.mesh.V.rows()), false);
+  const Loops border = boundary_loops(l.mesh, std::vector<bool>(std::size_t(l.mesh.F.rows()), true));
+  for (auto v : border.data) l.on_boundary[std::size_t(v)] = true;
+  l.support.resize(l.mesh.V.rows(), 3);
+  for (Eigen::Index v = 0; v < l.mesh.V.rows(); ++v) l.support.row(v) = support_of(Vec3(l.mesh.V.row(v))).transpose();
+  return l;
+}
+
+path::LayerPatchView view(const Layer& l, int order = 1) {
+  return {order, 1.0, 0, &l.mesh, &l.on_boundary, &l.support, false};
+}
+
+double radius(const Vec3& p) { return std::hypot(p.x(), p.y()); }
+
+}  // namespace
+
+TEST(Path, FlatDiskGivesConcentricCirclesAtTheStepOver) {
+  const double R = 10, tau = 0.5;
+  const Layer l = disk_layer(R, 40, 1.0, [&](const Vec3& p) { return Vec3(p.x(), p.y(), 1.0 - tau); });
+  path::PathOptions o;
+  path::PatchStatistics st;
+  const auto passes = path::plan_patch(view(l), Vec3(100, 0, 1), o, &st);
+  ASSERT_EQ(passes.size(), 1u);
+  EXPECT_EQ(passes[0].pass_count, 1);
+  // Rings at geodesic distance (k + 1/2) s_d from the rim: radii R - 0.5, R - 1.5, ...
+  EXPECT_EQ(st.rings, 10u);
+  const double per_mm = o.step_over * tau / (M_PI * std::pow(o.filament_diameter / 2, 2));
+  std::vector<double> ring_radii;
+  for (const auto& s : passes[0].strokes) {
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      EXPECT_NEAR(s.axes[i].z(), 1.0, 1e-12);
+      EXPECT_NEAR(s.thickness[i], tau, 1e-12);
+      if (i == 0) continue;
+      const double ds = (s.positions[i] - s.positions[i - 1]).norm();
+      EXPECT_LE(ds, o.order.spacing + 1e-9);
+      EXPECT_NEAR(s.extrusion[i], per_mm * ds, 1e-12) << "Eq. 12";
+      if (s.linked[i]) continue;
+      const double r = radius(s.positions[i]);
+      const double k = std::round(R - 0.5 - r);  // the ring's index
+      EXPECT_NEAR(r, R - 0.5 - k, 0.05) << "point " << s.positions[i].transpose();
+    }
+  }
+  // Linked into one continuous stroke from the rim inwards.
+  EXPECT_EQ(passes[0].strokes.size(), 1u);
+  EXPECT_EQ(st.links, 9u);
+  EXPECT_DOUBLE_EQ(st.thickness_in_bounds, double(st.points));
+}
+
+TEST(Path, SeamsOfSuccessiveRingsDoNotLineUp) {
+  const Layer l = disk_layer(10, 40, 1.0, [](const Vec3& p) { return Vec3(p.x(), p.y(), 0.5); });
+  const auto passes = path::plan_patch(view(l), Vec3(100, 0, 1), path::PathOptions{});
+  std::vector<double> seam_angles;
+  const auto& s = passes.at(0).strokes.at(0);
+  seam_angles.push_back(std::atan2(s.positions[0].y(), s.positions[0].x()));
+  for (std::size_t i = 1; i + 1 < s.size(); ++i)  // a ring starts where its link ends
+    if (s.linked[i] && !s.linked[i + 1]) seam_angles.push_back(std::atan2(s.positions[i].y(), s.positions[i].x()));
+  ASSERT_GE(seam_angles.size(), 5u);
+  for (std::size_t i = 1; i < seam_angles.size(); ++i)
+    EXPECT_GT(std::abs(std::remainder(seam_angles[i] - seam_angles[i - 1], 2 * M_PI)), 0.05) << i << " of " << seam_angles.size();
+}
+
+// The part below is a plane tilted by 20° about y: every supporting point lies along its
+// normal, so every axis is that normal, found through the printed part's distance grid.
+TEST(Path, LayerOverATiltedLayerTiltsTheNozzle) {
+  const double tilt = 20 * M_PI / 180;
+  const Vec3 n(std::sin(tilt), 0, std::cos(tilt));
+  const Eigen::Matrix3d rot = Eigen::AngleAxisd(tilt, Vec3::UnitY()).toRotationMatrix();
+  TriangleMesh below = test::disk(30, 30);
+  for (Eigen::Index v = 0; v < below.V.rows(); ++v) below.V.row(v) = (rot * Vec3(below.V.row(v))).transpose();
+  slice::PrintedPart part({0.3, 2.0});
+  part.add_surface(below, n.transpose().replicate(below.F.rows(), 1));
+  // The layer: a disk in the tilted plane, lifted by 0.7 mm along its normal.
+  const Layer l = disk_layer(8, 16, 0.0, [](const Vec3& p) { return p; });
+  Layer lifted = l;
+  for (Eigen::Index v = 0; v < lifted.mesh.V.rows(); ++v) {
+    const Vec3 q = rot * Vec3(l.mesh.V.row(v)) + 0.7 * n;
+    lifted.mesh.V.row(v) = q.transpose();
+    lifted.support.row(v) = part.exact_distance(q).closest.transpose();
+  }
+  path::PatchStatistics st;
+  const auto passes = path::plan_patch(view(lifted), Vec3(100, 0, 0), path::PathOptions{}, &st);
+  ASSERT_FALSE(passes.empty());
+  for (const auto& s : passes[0].strokes)
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      EXPECT_NEAR(s.axes[i].dot(n), 1.0, 1e-9);
+      EXPECT_NEAR(s.thickness[i], 0.7, 1e-9);
+    }
+  EXPECT_NEAR(std::acos(passes[0].strokes[0].axes[0].z()), tilt, 1e-9);
+  EXPECT_LT(st.max_turn_smoothed, 1e-9);
+}
+
+TEST(Path, SmoothingKeepsUnitAxesAndConstantsUnchanged) {
+  std::vector<Vec3> constant(9, Vec3(1, 2, 2).normalized());
+  const auto same = path::smoothed_axes(constant);
+  for (std::size_t i = 0; i < same.size(); ++i) EXPECT_NEAR((same[i] - constant[i]).norm(), 0, 1e-15);
+  std::vector<Vec3> zigzag;
+  for (int i = 0; i < 40; ++i) {
+    const double a = (i % 2 ? 1 : -1) * 0.4 + 0.01 * i;
+    zigzag.emplace_back(std::sin(a), 0.3 * std::cos(3.0 * i), std::cos(a));
+    zigzag.back().normalize();
+  }
+  zigzag.push_back(-zigzag.back());  // opposite neighbours: a centroid near the centre
+  const auto smooth = path::smoothed_axes(zigzag);
+  for (const auto& a : smooth) EXPECT_NEAR(a.norm(), 1.0, 1e-12);
+  EXPECT_LT(path::max_turn_angle(std::vector<Vec3>(smooth.begin(), smooth.end() - 3)),
+            path::max_turn_angle(std::vector<Vec3>(zigzag.begin(), zigzag.end() - 3)));
+}
+
+// Support on a plane tilted so that thickness grows from 0.5 mm to 2.9 mm across the disk:
+// points thicker than τ_u are printed in ceil(τ / τ_u) passes only where needed, each pass
+// inside [τ_l, τ_u], stacked from the supporting point up to the layer.
+TEST(Path, ThickLayerPrintedInPassesThatStayInBounds) {
+  const double R = 6;
+  const auto tau_at = [&](const Vec3& p) { return 0.5 + 2.4 * (p.x() + R) / (2 * R); };
+  const Layer l = disk_layer(R, 24, 3.0, [&](const Vec3& p) { return Vec3(p.x(), p.y(), 3.0 - tau_at(p)); });
+  path::PathOptions o;
+  path::PatchStatistics st;
+  const auto passes = path::plan_patch(view(l), Vec3(100, 0, 3), o, &st);
+  ASSERT_EQ(passes.size(), 3u);  // ceil(2.9 / 1.0)
+  std::size_t points[3] = {0, 0, 0};
+  for (const auto& p : passes) {
+    EXPECT_EQ(p.pass_count, 3);
+    for (const auto& s : p.strokes)
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        ++points[p.pass - 1];
+        EXPECT_GE(s.thickness[i], o.tau_min - 1e-9);
+        EXPECT_LE(s.thickness[i], o.tau_max + 1e-9);
+        // Directly above its supporting point, at a whole number k of τ / m above it.
+        const double base = 3.0 - tau_at(s.positions[i]);
+        const double k = (s.positions[i].z() - base) / s.thickness[i];
+        EXPECT_NEAR(k, std::round(k), 1e-6);
+        EXPECT_GE(std::round(k), 1.0);
+        EXPECT_LE(s.positions[i].z(), 3.0 + 1e-9);
+      }
+  }
+  EXPECT_GT(points[0], 0u);
+  EXPECT_LT(points[0], points[1]);  // partial: the thickest region only
+  EXPECT_LT(points[1], points[2]);  // the last pass is the whole layer
+  EXPECT_EQ(st.thickness_in_bounds, st.points);
+}
+
+TEST(Path, ArtefactRoundTrip) {
+  const Layer l = disk_layer(5, 10, 1.0, [](const Vec3& p) { return Vec3(p.x(), p.y() + 0.1, 0.2); });
+  path::Toolpath tp;
+  for (auto& p : path::plan_patch(view(l, 3), Vec3(100, 0, 1), path::PathOptions{})) tp.passes.push_back(p);
+  const auto dir = test::temp_dir("path_roundtrip");
+  path::write_path(dir / "path.h5", tp, "{\"path\":{}}", h5::Provenance{});
+  const path::Toolpath back = path::read_toolpath(dir / "path.h5");
+  ASSERT_EQ(back.passes.size(), tp.passes.size());
+  for (std::size_t k = 0; k < tp.passes.size(); ++k) {
+    const auto &a = tp.passes[k], &b = back.passes[k];
+    EXPECT_EQ(a.order, b.order);
+    EXPECT_EQ(a.pass, b.pass);
+    ASSERT_EQ(a.strokes.size(), b.strokes.size());
+    for (std::size_t s = 0; s < a.strokes.size(); ++s) {
+      EXPECT_EQ(a.strokes[s].positions, b.strokes[s].positions);
+      EXPECT_EQ(a.strokes[s].axes, b.strokes[s].axes);
+      EXPECT_EQ(a.strokes[s].thickness, b.strokes[s].thickness);
+      EXPECT_EQ(a.strokes[s].extrusion, b.strokes[s].extrusion);
+      EXPECT_EQ(a.strokes[s].linked, b.strokes[s].linked);
+    }
+  }
+}
