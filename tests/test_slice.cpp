@@ -7,6 +7,7 @@
 #include "clip_to_solid.h"
 #include "decomposition.h"
 #include "field.h"
+#include "mesh_io.h"
 #include "shapes.h"
 
 using namespace isolayer;
@@ -76,6 +77,28 @@ TEST(Slice, ThicknessBeyondTauMaxAsksForSubLayerPasses) {
   for (const auto& p : d.patches)
     if (p.delta < 6)
       for (int n : p.passes) EXPECT_EQ(n, 2);
+}
+
+// Fig. 11: under the demo mushroom's cap the field has a local maximum, and the first build
+// of a level there dips into the printed material (a negative distance). Eq. 11 rectifies it
+// like a too-thin layer: no final layer intersects and every layer is at least τ_l thick.
+TEST(Slice, LayerDippingIntoPrintedMaterialIsRectified) {
+  const LoadedMesh demo = read_solid(std::filesystem::path(ISOLAYER_SOURCE_DIR) / "data/demo/mushroom.stl");
+  const auto f = field::compute_field(demo.mesh, field::FieldOptions{}, "demo");
+  const harmonic::SolidClipper solid(f.mesh);
+  auto o = options(0.3);
+  o.fill.target_edge = 1.0;
+  const auto d = slice::decompose(f, solid, o);
+  int intersected = 0;
+  for (const auto& l : d.levels)
+    if (l.intersected) {
+      ++intersected;
+      EXPECT_GE(l.rectifications, 1);
+      EXPECT_GE(l.min_thickness, 0.3 - 1e-9);
+    }
+  EXPECT_GE(intersected, 1) << "the first build of some level should dip into printed material";
+  EXPECT_EQ(d.intersections, 0u);
+  for (const auto& p : d.patches) EXPECT_GE(p.thickness.minCoeff(), 0.0);
 }
 
 // The paper's claim on real parts (Fig. 27): curved layers keep HT below the threshold far
