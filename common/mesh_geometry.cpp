@@ -64,6 +64,19 @@ int genus(const TriangleMesh& m) {
   return static_cast<int>((2 - euler) / 2);
 }
 
+std::vector<bool> boundary_vertices(const TriangleMesh& m) {
+  std::map<std::pair<int, int>, int> uses;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = m.F(f, k), b = m.F(f, (k + 1) % 3);
+      ++uses[{std::min(a, b), std::max(a, b)}];
+    }
+  std::vector<bool> on(static_cast<std::size_t>(m.V.rows()), false);
+  for (const auto& [e, n] : uses)
+    if (n == 1) on[static_cast<std::size_t>(e.first)] = on[static_cast<std::size_t>(e.second)] = true;
+  return on;
+}
+
 Loops boundary_loops(const TriangleMesh& m, const std::vector<bool>& selected) {
   // Directed edges of selected faces; a boundary edge is one whose reverse is not among them.
   std::map<std::pair<int, int>, int> directed;

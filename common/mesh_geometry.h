@@ -36,4 +36,8 @@ struct Loops {
 // Throws std::runtime_error when the boundary is not a set of simple loops (a bow-tie vertex).
 Loops boundary_loops(const TriangleMesh& mesh, const std::vector<bool>& selected);
 
+// Per vertex: lies on an edge that only one face uses (no loop tracing, so bow-tie vertices,
+// which clipping can leave, are fine).
+std::vector<bool> boundary_vertices(const TriangleMesh& mesh);
+
 }  // namespace isolayer

@@ -218,7 +218,7 @@ TEST_P(CurvedLayersOnModels, AllLevelsAreProcessed) {
   std::string pipeline(embedded::text("default.toml"));
   const auto slice_line = pipeline.find("  { name = \"slice\"");
   ASSERT_NE(slice_line, std::string::npos);
-  pipeline.erase(slice_line, pipeline.find('\n', slice_line) + 1 - slice_line);
+  pipeline.erase(slice_line, pipeline.find("\n]", slice_line) + 1 - slice_line);  // slice and every stage after it
   pipeline.erase(pipeline.find("[slice]"));
   test::write_text(dir / "layers.toml", pipeline);
   const auto out = dir / "out";

@@ -320,9 +320,14 @@ TEST(PrintedPart, BeyondTheBandExactThroughTrees) {
   opt.voxel_size = 0.3;
   opt.band = 0.9;
   PrintedPart part(opt);
+  PrintedPartOptions no_grid = opt;
+  no_grid.use_grid = false;
+  PrintedPart trees_only(no_grid);
   BruteForce bf;
   add(part, &bf, layer_a());
   add(part, &bf, layer_b());
+  add(trees_only, nullptr, layer_a());
+  add(trees_only, nullptr, layer_b());
   std::mt19937_64 rng(77);
   std::uniform_real_distribution<double> u(-10, 40), h(-8, 12);
   int beyond = 0;
@@ -334,6 +339,8 @@ TEST(PrintedPart, BeyondTheBandExactThroughTrees) {
     EXPECT_NEAR(std::abs(t.distance), truth.distance, 1e-9) << p.transpose();
     EXPECT_NEAR((t.closest - p).norm(), truth.distance, 1e-9) << p.transpose();
     if (truth.sign != 0) EXPECT_EQ(t.distance < 0 ? -1 : 1, truth.sign) << p.transpose();
+    const Thickness by_trees = trees_only.exact_distance(p);
+    EXPECT_NEAR(by_trees.distance, t.distance, 1e-12) << p.transpose();
     if (truth.distance > opt.band + 1e-6) {
       EXPECT_TRUE(t.beyond_band);
       ++beyond;

@@ -42,10 +42,7 @@ std::vector<LayerPatch> build_level(const contours::Level& level, const harmonic
         // Clipping renumbers vertices: the boundary is then the clipped mesh's border.
         p.mesh = solid.clipped(p.mesh, o.outside_tolerance);
         p.clipped = true;
-        std::vector<bool> boundary(static_cast<std::size_t>(p.mesh.V.rows()), false);
-        const Loops border = boundary_loops(p.mesh, std::vector<bool>(static_cast<std::size_t>(p.mesh.F.rows()), true));
-        for (auto v : border.data) boundary[static_cast<std::size_t>(v)] = true;
-        p.on_boundary = boundary;
+        p.on_boundary = boundary_vertices(p.mesh);
       }
     } catch (const std::exception& e) {
       errors[i] = e.what();

@@ -58,6 +58,7 @@
 #include <cstdint>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -194,6 +195,11 @@ struct PrintedPart::Impl {
   Thickness signed_answer(const Vec3& p, double d2, std::int64_t index, const Vec3& point,
                           bool beyond_band) const;
   void merge(const FloatTree& new_dist, const Int32Tree& new_index);
+  struct Band {
+    FloatGrid::Ptr dist;
+    Int32Grid::Ptr index;
+  };
+  Band surface_band(const TriangleMesh& surface, std::size_t offset) const;
 };
 
 PrintedPart::PrintedPart(const PrintedPartOptions& options) : impl_(std::make_unique<Impl>()) {
@@ -243,32 +249,8 @@ void PrintedPart::add_surface(const TriangleMesh& surface, const Points3& growth
 
   // This surface's own narrow band, in the same index space. Computed before anything is
   // stored, so that a failure here leaves the part as it was.
-  std::vector<openvdb::Vec3d> points(static_cast<std::size_t>(nv));
-  for (Eigen::Index v = 0; v < nv; ++v)
-    points[std::size_t(v)] = m.transform->worldToIndex(
-        openvdb::Vec3d(surface.V(v, 0), surface.V(v, 1), surface.V(v, 2)));
-  const SurfaceAdapter adapter{&points, &surface.F};
-  Int32Grid new_index(kNoIndex);
-  FloatGrid::Ptr new_dist = openvdb::tools::meshToVolume<FloatGrid>(
-      adapter, *m.transform, float(m.band_voxels), float(m.band_voxels),
-      openvdb::tools::UNSIGNED_DISTANCE_FIELD, &new_index);
-  new_dist->tree().voxelizeActiveTiles();
-
-  // Local polygon indices -> global triangle indices.
-  {
-    std::vector<Int32Tree::LeafNodeType*> leaves;
-    leaves.reserve(new_index.tree().leafCount());
-    new_index.tree().getNodes(leaves);
-    const auto shift = openvdb::Int32(offset);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size()),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                          openvdb::Int32* data = leaves[i]->buffer().data();
-                          for (openvdb::Index o = 0; o < Int32Tree::LeafNodeType::SIZE; ++o)
-                            if (data[o] != kNoIndex) data[o] += shift;
-                        }
-                      });
-  }
+  std::optional<Impl::Band> band;
+  if (m.options.use_grid) band = m.surface_band(surface, offset);
 
   // Store the triangles with their global indices offset..offset+nf-1 (no exact reserve:
   // that would reallocate and copy every stored triangle on each call).
@@ -299,8 +281,43 @@ void PrintedPart::add_surface(const TriangleMesh& surface, const Points3& growth
       m.vertex_faces_begin.push_back(base + count[std::size_t(v) + 1]);
   }
 
-  m.merge(new_dist->tree(), new_index.tree());
+  if (band) m.merge(band->dist->tree(), band->index->tree());
   m.far.add(surface, std::int64_t(offset));
+}
+
+// The narrow band of one surface (meshToVolume's unsigned distances and closest-polygon
+// indices), with the indices shifted to global triangle indices from `offset`.
+PrintedPart::Impl::Band PrintedPart::Impl::surface_band(const TriangleMesh& surface, std::size_t offset) const {
+  const Eigen::Index nv = surface.V.rows();
+  std::vector<openvdb::Vec3d> points(static_cast<std::size_t>(nv));
+  for (Eigen::Index v = 0; v < nv; ++v)
+    points[std::size_t(v)] = transform->worldToIndex(
+        openvdb::Vec3d(surface.V(v, 0), surface.V(v, 1), surface.V(v, 2)));
+  const SurfaceAdapter adapter{&points, &surface.F};
+  Band b;
+  b.index = Int32Grid::create(kNoIndex);
+  Int32Grid& new_index = *b.index;
+  b.dist = openvdb::tools::meshToVolume<FloatGrid>(
+      adapter, *transform, float(band_voxels), float(band_voxels),
+      openvdb::tools::UNSIGNED_DISTANCE_FIELD, &new_index);
+  b.dist->tree().voxelizeActiveTiles();
+
+  // Local polygon indices -> global triangle indices.
+  {
+    std::vector<Int32Tree::LeafNodeType*> leaves;
+    leaves.reserve(new_index.tree().leafCount());
+    new_index.tree().getNodes(leaves);
+    const auto shift = openvdb::Int32(offset);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size()),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                          openvdb::Int32* data = leaves[i]->buffer().data();
+                          for (openvdb::Index o = 0; o < Int32Tree::LeafNodeType::SIZE; ++o)
+                            if (data[o] != kNoIndex) data[o] += shift;
+                        }
+                      });
+  }
+  return b;
 }
 
 // Voxel-wise minimum of (distance, index) pairs. Each leaf of the new tree is merged into
@@ -376,23 +393,42 @@ double PrintedPart::sampled_distance(const Eigen::Vector3d& p) const {
 
 Thickness PrintedPart::exact_distance(const Eigen::Vector3d& p) const { return impl_->exact(p); }
 
+// The side is that of the triangle facing p most directly among those at the same distance
+// sharing a vertex with the nearest one: where the closest point is an edge or a corner, the
+// triangles meeting there may disagree, and "the nearest triangle" alone would make the sign
+// depend on which of them a search happened to return (grid and trees would differ).
 Thickness PrintedPart::Impl::signed_answer(const Vec3& p, double d2, std::int64_t index,
                                            const Vec3& point, bool beyond_band) const {
   const double d = std::sqrt(d2);
-  const bool below = (p - point).dot(triangles[std::size_t(index)].normal) < 0;
-  return {below ? -d : d, point, beyond_band, true};
+  const StoredTriangle& nearest = triangles[std::size_t(index)];
+  double side = (p - point).dot(nearest.normal);
+  std::int64_t chosen = index;
+  for (const std::uint32_t v : nearest.vertex)
+    for (std::size_t k = vertex_faces_begin[v]; k < vertex_faces_begin[v + 1]; ++k) {
+      const openvdb::Int32 t = vertex_faces[k];
+      if (t == index) continue;
+      const Hit h = evaluate(p, t);
+      if (!(h.d2 <= d2 * (1 + 1e-12))) continue;
+      const double s = (p - h.point).dot(triangles[std::size_t(t)].normal);
+      if (std::abs(s) > std::abs(side) * (1 + 1e-12) || (std::abs(s) >= std::abs(side) && t < chosen))
+        side = s, chosen = t;
+    }
+  return {side < 0 ? -d : d, point, beyond_band, true};
 }
 
 Thickness PrintedPart::Impl::beyond(const Vec3& p) const {
   if (far.empty()) return {options.band, Vec3::Zero(), true, false};
-  const NearestTriangle n = far.nearest(p);
-  return signed_answer(p, n.squared_distance, n.index, n.point, true);
+  // The distance recomputed on the triangle the trees found, by the same arithmetic as the
+  // grid's answers, so that both give bit-identical results (the level choice downstream is
+  // sensitive to the last bit through Eq. 11).
+  const Hit h = evaluate(p, openvdb::Int32(far.nearest(p).index));
+  return signed_answer(p, h.d2, h.index, h.point, true);
 }
 
 Thickness PrintedPart::Impl::exact(const Vec3& p) const {
   if (!p.allFinite()) throw std::invalid_argument("PrintedPart::exact_distance: non-finite point");
   const openvdb::Vec3d xyz = transform->worldToIndex(openvdb::Vec3d(p.x(), p.y(), p.z()));
-  if (!addressable(xyz)) return beyond(p);
+  if (!options.use_grid || !addressable(xyz)) return beyond(p);
   const Coord centre = Coord::round(xyz);
 
   // The closest-triangle indices of the 3x3x3 voxels around p, without repeats.

@@ -13,6 +13,9 @@ namespace isolayer::slice {
 struct PrintedPartOptions {
   double voxel_size = 0.15;  // mm; the default ties it to τ_l (half of it)
   double band = 2.0;         // mm: the grid answers up to this; beyond it a tree search does
+  // false: no grid, every query answered by the per-surface AABB trees (the same exact
+  // distances; cheaper where only few points are queried per surface, as for HT alone).
+  bool use_grid = true;
 };
 
 struct Thickness {

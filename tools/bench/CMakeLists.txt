@@ -2,3 +2,10 @@
 # isolayer-bench-field: times the field stage on one model (tools/bench/field.sh runs it on the models).
 add_executable(isolayer-bench-field bench_field.cpp)
 target_link_libraries(isolayer-bench-field PRIVATE isolayer_field isolayer_meshio CLI11::CLI11)
+
+# isolayer-bench-kernels: Google Benchmark micro-benchmarks of the hot kernels (geodesic solve,
+# grid thickness queries, harmonic solve, ring extraction).
+find_package(benchmark REQUIRED)
+add_executable(isolayer-bench-kernels bench_kernels.cpp)
+target_link_libraries(isolayer-bench-kernels PRIVATE isolayer_meshio isolayer_slice isolayer_harmonic isolayer_path
+  isolayer_test_support benchmark::benchmark)
