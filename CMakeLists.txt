@@ -16,6 +16,18 @@ option(ISOLAYER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 if(ISOLAYER_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # UBSan findings stop the program (a test fails) instead of printing and going on.
+  add_compile_options(-fno-sanitize-recover=undefined)
+endif()
+# libFuzzer targets (tests/fuzz/, clang only): everything is built with coverage for the
+# fuzzer and with ASan and UBSan, so one build directory serves the sanitizer test suite too.
+option(ISOLAYER_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; implies the sanitizers)" OFF)
+if(ISOLAYER_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ISOLAYER_FUZZ needs clang: configure with -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -34,9 +46,13 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-frounding-math>)
 
 include(cmake/Embed.cmake)
+include(cmake/EmbedAtBuild.cmake)
 add_subdirectory(common)
 add_subdirectory(stages)
 
 enable_testing()
 add_subdirectory(tests)
 add_subdirectory(tools/bench)
+if(ISOLAYER_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

@@ -4,7 +4,7 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/version.h @ONLY)
 # the stage command line, and the mesh kernels on Eigen.
 add_library(isolayer_common STATIC
   embedded.cpp hash.cpp log.cpp h5file.cpp schema.cpp params.cpp process_params.cpp
-  provenance.cpp stage_cli.cpp mesh_geometry.cpp cotmatrix.cpp heat_geodesics.cpp pca.cpp xdmf.cpp)
+  provenance.cpp stage_cli.cpp mesh_geometry.cpp cotmatrix.cpp heat_geodesics.cpp pca.cpp xdmf.cpp text_file.cpp)
 target_include_directories(isolayer_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}
   PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(isolayer_common PUBLIC Eigen3::Eigen TBB::tbb
@@ -14,6 +14,13 @@ isolayer_embed(isolayer_common ${schema_files} ${PROJECT_SOURCE_DIR}/pipelines/d
 
 # Mesh input and validation through CGAL, kept in its own library so that only the code
 # that reads meshes pays for CGAL's headers.
-add_library(isolayer_meshio STATIC mesh_io.cpp cgal_surface.cpp)
+add_library(isolayer_meshio STATIC mesh_io.cpp mesh_file_checks.cpp cgal_surface.cpp)
 target_include_directories(isolayer_meshio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isolayer_meshio PUBLIC isolayer_common CGAL::CGAL)
+
+# The HTML toolpath viewer: tools/viewer's page (three.js bundled by npm and esbuild at build
+# time) compiled in, and write_viewer() putting a G*-code text into it.
+add_library(isolayer_viewer STATIC viewer.cpp)
+target_link_libraries(isolayer_viewer PUBLIC isolayer_common PRIVATE nlohmann_json::nlohmann_json)
+include(${PROJECT_SOURCE_DIR}/tools/viewer/bundle.cmake)
+isolayer_bundle_viewer(isolayer_viewer)

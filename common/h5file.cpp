@@ -85,6 +85,8 @@ std::optional<std::string> read_string_attribute(hid_t obj, const std::string& n
   Handle attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose);
   Handle type(H5Aget_type(attr), H5Tclose);
   if (H5Tget_class(type) != H5T_STRING || H5Tis_variable_str(type) > 0) return std::nullopt;
+  // A damaged type can claim any size: no larger than what the file stores for it.
+  if (H5Tget_size(type) > H5Aget_storage_size(attr)) return std::nullopt;
   std::string value(H5Tget_size(type), '\0');
   if (H5Aread(attr, type, value.data()) < 0) return std::nullopt;
   value.resize(std::strlen(value.c_str()));
@@ -100,6 +102,23 @@ std::optional<double> read_number_attribute(hid_t obj, const std::string& name) 
   double v = 0;
   if (H5Aread(attr, H5T_NATIVE_DOUBLE, &v) < 0) return std::nullopt;
   return v;
+}
+
+// The root `checksum`: XXH3 of every root attribute but itself, and of every dataset's
+// path, type, shape and attributes (its own checksum covers its data). Written last by
+// commit() from the file as written, verified by validate(): a flipped byte in an attribute
+// or a shape is found as surely as one in the data.
+std::string integrity_hash(const Reader& r) {
+  std::string text;
+  for (const auto& [name, value] : r.attributes(""))
+    if (name != kAttrChecksum) text += name + '=' + value + '\n';
+  for (const auto& d : r.datasets()) {
+    text += d.path + ' ' + std::string(dtype_name(d.dtype));
+    for (auto n : d.shape) text += ' ' + std::to_string(n);
+    for (const auto& [name, value] : r.attributes(d.path)) text += ' ' + name + '=' + value;
+    text += '\n';
+  }
+  return hex64(hash_text(text));
 }
 
 std::string iso_time_now() {
@@ -249,6 +268,12 @@ void Writer::commit(const Provenance& p) {
   attribute("", kAttrContentHash, hex64(hash_text(content)));
   check(H5Fclose(impl_->file), "close " + impl_->temp_path.string());
   impl_->file = -1;
+  const std::string integrity = integrity_hash(Reader(impl_->temp_path));
+  impl_->file = H5Fopen(impl_->temp_path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  check(impl_->file, "reopen " + impl_->temp_path.string());
+  attribute("", kAttrChecksum, integrity);
+  check(H5Fclose(impl_->file), "close " + impl_->temp_path.string());
+  impl_->file = -1;
   fsync_path(impl_->temp_path, O_RDONLY);
   std::filesystem::rename(impl_->temp_path, impl_->final_path);
   impl_->committed = true;
@@ -334,8 +359,11 @@ Array<T> read_array(const Reader& r, hid_t file, std::string_view name, DType wa
   a.shape = di.shape;
   std::uint64_t count = 1;
   for (auto d : a.shape) count *= d;
-  a.data.resize(count);
   Handle ds(H5Dopen2(file, di.path.c_str(), H5P_DEFAULT), H5Dclose);
+  // A damaged shape can claim any size: allocate only what the file really stores.
+  if (count > H5Dget_storage_size(ds) / sizeof(T))
+    throw InputError(r.path().string() + ": dataset " + di.path + " is damaged (its shape needs more bytes than it stores)");
+  a.data.resize(count);
   if (count > 0 && H5Dread(ds, memory_type(want), H5S_ALL, H5S_ALL, H5P_DEFAULT, a.data.data()) < 0)
     throw InputError(r.path().string() + ": dataset " + di.path + " cannot be read (damaged)");
   const auto stored = read_string_attribute(ds, kAttrChecksum);
@@ -421,6 +449,12 @@ Provenance Reader::provenance() const {
   return p;
 }
 
-void Reader::validate(std::string_view artefact) const { validate_against_schema(*this, artefact); }
+void Reader::validate(std::string_view artefact) const {
+  const auto stored = string_attribute("", kAttrChecksum);
+  if (!stored) throw InputError(path_.string() + ": has no root checksum (damaged, or written by an older isolayer)");
+  if (*stored != integrity_hash(*this))
+    throw InputError(path_.string() + ": is corrupt (root checksum mismatch: an attribute or a shape changed)");
+  validate_against_schema(*this, artefact);
+}
 
 }  // namespace isolayer::h5

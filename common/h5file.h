@@ -56,6 +56,9 @@ inline constexpr const char* kAttrParams = "params";
 inline constexpr const char* kAttrCreated = "created";
 inline constexpr const char* kAttrContentHash = "content_hash";
 inline constexpr const char* kAttrBuild = "tool_build";
+// Files an artefact's stage wrote beside it (JSON: name relative to the artefact's directory ->
+// XXH3 hex of its bytes); the runner re-runs the stage when one is missing or changed.
+inline constexpr const char* kAttrSideFiles = "side_files";
 
 // Row-major Eigen matrices map onto HDF5's (rows, cols) layout without copying.
 template <class T>

@@ -26,6 +26,7 @@
 #include "cgal_surface.h"
 #include "error.h"
 #include "log.h"
+#include "mesh_file_checks.h"
 
 namespace isolayer {
 namespace {
@@ -36,6 +37,11 @@ using cgal::to_surface;
 using cgal::to_triangle_mesh;
 namespace PMP = CGAL::Polygon_mesh_processing;
 using Polygon = std::vector<std::size_t>;
+
+// Coordinates beyond this are refused: 1000 km. Past it a float STL cannot tell a
+// millimetre from the next (float32 steps are 64 mm at 1e9), so a part that far out has
+// lost its shape already; no build volume comes near it.
+constexpr double kMaxCoordinateMm = 1e9;
 
 std::string lower_extension(const std::filesystem::path& p) {
   std::string e = p.extension().string();
@@ -64,176 +70,6 @@ void check_file(const std::filesystem::path& path) {
   if (ext != ".stl" && ext != ".obj" && ext != ".ply" && ext != ".off")
     throw InputError(name + (ext.empty() ? std::string(": no file extension") : ": unknown mesh format '" + ext + "'") +
                      " (expected .stl, .obj, .ply or .off)");
-}
-
-// A number token as a whole (strtod also takes "nan" and "inf", which streams refuse).
-bool parse_number(const std::string& token, double& value) {
-  char* end = nullptr;
-  value = std::strtod(token.c_str(), &end);
-  return !token.empty() && end == token.c_str() + token.size();
-}
-
-std::string number_text(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
-// CGAL's ASCII STL reader skips words it does not know, so a damaged file can read as a
-// different solid (or fail without saying where). Check the grammar line by line:
-// solid [name] {facet [normal x y z] / outer loop / vertex x y z (3x) / endloop / endfacet}
-// endsolid [name], any number of solids.
-void check_ascii_stl(const std::filesystem::path& path) {
-  const std::string where = path.string() + ": ";
-  std::ifstream in(path, std::ios::binary);
-  enum State { Outside, InSolid, InFacet, InLoop, AfterLoop } state = Outside;
-  const char* expected[] = {"'solid'", "'facet' or 'endsolid'", "'outer loop'", "'vertex' or 'endloop'", "'endfacet'"};
-  std::string line;
-  std::size_t number = 0, facets = 0;
-  int vertices = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::istringstream words(line);
-    std::vector<std::string> w;
-    for (std::string t; words >> t;) w.push_back(t);
-    if (w.empty()) continue;
-    const std::string at = where + "ASCII STL syntax error on line " + std::to_string(number) + ": ";
-    const auto numbers = [&](std::size_t from, bool finite) {
-      if (w.size() != from + 3) throw InputError(at + "'" + w[0] + "' needs three numbers");
-      for (std::size_t k = from; k < w.size(); ++k) {
-        double v = 0;
-        if (!parse_number(w[k], v)) throw InputError(at + "'" + w[k] + "' is not a number");
-        if (finite && !std::isfinite(v))
-          throw InputError(where + "non-finite coordinate " + number_text(v) + " on line " + std::to_string(number));
-      }
-    };
-    const std::string& k = w[0];
-    if (state == Outside && k == "solid") {
-      state = InSolid;
-    } else if (state == InSolid && k == "endsolid") {
-      state = Outside;
-    } else if (state == InSolid && k == "facet") {
-      if (w.size() > 1) {
-        if (w[1] != "normal") throw InputError(at + "expected 'normal' after 'facet', found '" + w[1] + "'");
-        numbers(2, false);  // normals are not used; exporters write nan for degenerate faces
-      }
-      state = InFacet;
-    } else if (state == InFacet && k == "outer" && w.size() == 2 && w[1] == "loop") {
-      state = InLoop;
-      vertices = 0;
-    } else if (state == InLoop && k == "vertex") {
-      numbers(1, true);
-      ++vertices;
-    } else if (state == InLoop && k == "endloop" && w.size() == 1) {
-      if (vertices != 3)
-        throw InputError(where + "not a triangle mesh: the facet ending on line " + std::to_string(number) + " has " +
-                         std::to_string(vertices) + " vertices");
-      state = AfterLoop;
-    } else if (state == AfterLoop && k == "endfacet" && w.size() == 1) {
-      state = InSolid;
-      ++facets;
-    } else {
-      throw InputError(at + "expected " + expected[state] + ", found '" + line.substr(line.find_first_not_of(" \t"), 40) +
-                       "'");
-    }
-  }
-  if (state != Outside)
-    throw InputError(where + "truncated ASCII STL: it ends on line " + std::to_string(number) + " before 'endsolid'");
-}
-
-// A binary STL says how many faces it holds; CGAL's reader trusts it, so check the size
-// first, and the coordinates: CGAL merges equal points through a std::map, where a NaN
-// compares equal to other points and silently disappears. ASCII STL ("solid" followed by
-// text) is checked by check_ascii_stl.
-void check_stl(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  char header[84] = {};
-  in.read(header, 84);
-  const auto got = in.gcount();
-  const auto size = std::filesystem::file_size(path);
-  std::string start(header, header + got);
-  const std::size_t first = start.find_first_not_of(" \t\r\n");  // CGAL skips leading white space too
-  const bool says_ascii = first != std::string::npos && start.compare(first, 5, "solid") == 0;
-  const bool text = std::all_of(start.begin(), start.end(), [](unsigned char c) {
-    return c == '\n' || c == '\r' || c == '\t' || (c >= 32 && c < 127);
-  });
-  if (got < 84) {
-    if (!says_ascii) throw InputError(path.string() + ": truncated binary STL (" + std::to_string(size) + " bytes)");
-    check_ascii_stl(path);
-    return;
-  }
-  std::uint32_t faces = 0;
-  std::memcpy(&faces, header + 80, 4);
-  const std::uint64_t expected = 84 + 50ull * faces;
-  if (expected != size) {
-    if (says_ascii && text) {
-      check_ascii_stl(path);
-      return;
-    }
-    throw InputError(path.string() + ": " + (size < expected ? "truncated binary STL: " : "binary STL ") + "header says " +
-                     std::to_string(faces) + " faces (" + std::to_string(expected) + " bytes) but the file has " +
-                     std::to_string(size) + " bytes");
-  }
-  // A binary STL even if its header starts with "solid".
-  char record[50];
-  for (std::uint32_t f = 0; f < faces && in.read(record, 50); ++f) {
-    float xyz[9];
-    std::memcpy(xyz, record + 12, sizeof xyz);  // after the normal
-    for (float v : xyz)
-      if (!std::isfinite(v))
-        throw InputError(path.string() + ": non-finite coordinate " + number_text(v) + " in face " + std::to_string(f));
-  }
-}
-
-// CGAL's OBJ reader gives up without saying why (on "nan", on 'l' elements, on a file
-// with no faces...); find the first problem for the message, or "" if none is seen.
-std::string obj_problem(const std::filesystem::path& path) {
-  static const std::set<std::string> known = {
-      "v", "vt", "vn", "f", "vp", "bevel", "lod", "ctech", "c_interp", "usemap", "usemtl", "stech", "d_interp",
-      "mtllib", "shadow_obj", "trace_obj", "o", "g", "s", "p", "cstype", "deg", "step", "bmat", "con", "curv",
-      "curv2", "surf", "parm", "trim", "hole", "scrv", "sp", "end", "surf_1", "q0_1", "q1_1", "curv2d_1", "surf_2",
-      "q0_2", "q1_2", "curv2d_2", "bsp", "bzp", "cdc", "cdp", "res"};
-  std::ifstream in(path, std::ios::binary);
-  std::string line, unsupported;
-  std::size_t number = 0, vertices = 0, faces = 0, lines = 0;
-  long largest = 0, largest_line = 0;  // the largest vertex number a face refers to
-  while (std::getline(in, line)) {
-    ++number;
-    std::istringstream words(line);
-    std::string key;
-    if (!(words >> key) || key[0] == '#') continue;
-    const std::string on = " on line " + std::to_string(number);
-    if (key == "v") {
-      for (int k = 0; k < 3; ++k) {
-        std::string t;
-        double v = 0;
-        if (!(words >> t)) return "vertex " + std::to_string(vertices) + on + " has fewer than 3 coordinates";
-        if (!parse_number(t, v)) return "'" + t + "'" + on + " is not a number";
-        if (!std::isfinite(v))
-          return "non-finite coordinate " + number_text(v) + " at vertex " + std::to_string(vertices) + on;
-      }
-      ++vertices;
-    } else if (key == "f") {
-      ++faces;
-      for (std::string t; words >> t;) {
-        const long i = std::strtol(t.c_str(), nullptr, 10);  // "7", "7/1" or "7/1/3"
-        if (i > largest) largest = i, largest_line = static_cast<long>(number);
-      }
-    } else if (key == "l") {
-      ++lines;
-    } else if (!known.count(key) && unsupported.empty()) {
-      unsupported = "unsupported OBJ element '" + key + "'" + on;
-    }
-  }
-  if (faces == 0)
-    return "not a triangle mesh: no faces, only " + std::to_string(vertices) + " vertices" +
-           (lines ? " and " + std::to_string(lines) + " line elements ('l')" : std::string());
-  if (largest > static_cast<long>(vertices))
-    return "the face on line " + std::to_string(largest_line) + " refers to vertex " + std::to_string(largest) +
-           " of " + std::to_string(vertices);
-  if (lines) return "line elements ('l') are not supported in a solid";
-  return unsupported;
 }
 
 struct OrientationProblems : PMP::Default_orientation_visitor {
@@ -294,7 +130,7 @@ LoadedMesh read_solid(const std::filesystem::path& path) {
   const std::string name = path.string();
   const std::string where = name + ": ";
   const std::string ext = lower_extension(path);
-  if (ext == ".stl") check_stl(path);
+  check_mesh_file(path, ext);
 
   std::vector<Point> points;
   std::vector<Polygon> polygons;
@@ -319,6 +155,13 @@ LoadedMesh read_solid(const std::filesystem::path& path) {
     const Point& p = points[i];
     if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
       throw InputError(where + "non-finite coordinate at vertex " + std::to_string(i));
+    for (double c : {p.x(), p.y(), p.z()})
+      if (std::abs(c) > kMaxCoordinateMm) {
+        char msg[160];
+        std::snprintf(msg, sizeof msg, "coordinate %g is beyond ±%g mm at vertex %zu: no part is that large or that far "
+                      "out (a wrong unit, or a broken export)", c, kMaxCoordinateMm, i);
+        throw InputError(where + msg);
+      }
   }
   for (std::size_t f = 0; f < polygons.size(); ++f) {
     if (polygons[f].size() < 3)

@@ -1,5 +1,6 @@
 #include "params.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <toml++/toml.h>
@@ -39,18 +40,34 @@ std::optional<ParamValue> from_toml(const toml::node& n) {
   return std::nullopt;
 }
 
+// Keys a table may hold; a misspelt one ('input' for 'inputs') would otherwise be ignored.
+void check_keys(const toml::table& t, const std::vector<std::string>& known, const std::string& where) {
+  for (const auto& [key, _] : t)
+    if (std::find(known.begin(), known.end(), key.str()) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw InputError(where + ": unknown key '" + std::string(key.str()) + "' (known: " + list + ")");
+    }
+}
+
 std::vector<StageEntry> parse_stages(const toml::table& root, const std::string& source) {
   std::vector<StageEntry> stages;
+  if (const toml::table* p = root["pipeline"].as_table()) check_keys(*p, {"stages"}, source + ": [pipeline]");
   const toml::array* list = root["pipeline"]["stages"].as_array();
   if (!list) throw InputError(source + ": [pipeline] needs a 'stages' list");
   for (const auto& item : *list) {
     const toml::table* t = item.as_table();
     if (!t || !(*t)["name"].is_string())
       throw InputError(source + ": each entry of pipeline.stages needs a 'name' (e.g. { name = \"field\", inputs = [\"mesh\"] })");
+    check_keys(*t, {"name", "inputs"}, source + ": pipeline.stages entry '" + (*t)["name"].value_or(std::string()) + "'");
     StageEntry e;
     e.name = (*t)["name"].value_or(std::string());
-    if (const toml::array* in = (*t)["inputs"].as_array())
-      for (const auto& i : *in) e.inputs.push_back(i.value_or(std::string()));
+    if (const toml::node* in = t->get("inputs")) {
+      const toml::array* a = in->as_array();
+      if (!a || (!a->empty() && !a->is_homogeneous(toml::node_type::string)))
+        throw InputError(source + ": pipeline.stages entry '" + e.name + "': 'inputs' must be a list of names");
+      for (const auto& i : *a) e.inputs.push_back(i.value_or(std::string()));
+    }
     for (const auto& prev : stages)
       if (prev.name == e.name) throw InputError(source + ": stage '" + e.name + "' is listed twice in pipeline.stages");
     for (const auto& i : e.inputs) {
@@ -86,6 +103,10 @@ void apply_override(PipelineConfig& c, const std::string& text) {
 
 }  // namespace
 
+std::string ParamSpec::interval_text() const {
+  return (min_exclusive ? "(" : "[") + number_text(min) + ", " + number_text(max) + (max_exclusive ? ")" : "]");
+}
+
 std::string ParamSpec::range_text() const {
   switch (kind) {
     case Kind::Boolean:
@@ -95,11 +116,13 @@ std::string ParamSpec::range_text() const {
       for (std::size_t i = 0; i < choices.size(); ++i) s += (i ? ", " : "") + choices[i];
       return s;
     }
-    case Kind::NumberList:
-      return "a list of " + (list_size ? std::to_string(list_size) + " " : std::string()) + "numbers" +
-             (unit.empty() ? "" : " in " + unit);
+    case Kind::NumberList: {
+      std::string s = "a list of " + (list_size ? std::to_string(list_size) + " " : std::string()) + "numbers";
+      if (std::isfinite(min) || std::isfinite(max)) return s + ", each in " + interval_text() + (unit.empty() ? "" : " " + unit);
+      return s + (unit.empty() ? "" : " in " + unit);
+    }
     default: {
-      std::string s = (min_exclusive ? "(" : "[") + number_text(min) + ", " + number_text(max) + (max_exclusive ? ")" : "]");
+      std::string s = interval_text();
       if (kind == Kind::Integer) s = "an integer in " + s;
       if (!unit.empty()) s += " " + unit;
       return allow_none ? s + ", or \"none\"" : s;
@@ -120,8 +143,9 @@ ParamSpec number_param(std::string key, double def, double min, double max, std:
   s.help = std::move(help);
   return s;
 }
-ParamSpec optional_number_param(std::string key, double min, double max, std::string unit, std::string help) {
-  ParamSpec s = number_param(std::move(key), 0.0, min, max, std::move(unit), std::move(help));
+ParamSpec optional_number_param(std::string key, double min, double max, std::string unit, std::string help,
+                                bool min_exclusive) {
+  ParamSpec s = number_param(std::move(key), 0.0, min, max, std::move(unit), std::move(help), min_exclusive);
   s.default_value = std::string("none");
   s.allow_none = true;
   return s;
@@ -153,8 +177,12 @@ ParamSpec choice_param(std::string key, std::string def, std::vector<std::string
   s.help = std::move(help);
   return s;
 }
-ParamSpec list_param(std::string key, std::vector<double> def, std::size_t size, std::string unit, std::string help) {
+ParamSpec list_param(std::string key, std::vector<double> def, std::size_t size, std::string unit, std::string help,
+                     double min, double max, bool min_exclusive) {
   ParamSpec s;
+  s.min = min;
+  s.max = max;
+  s.min_exclusive = min_exclusive;
   s.key = std::move(key);
   s.kind = ParamSpec::Kind::NumberList;
   s.default_value = std::move(def);
@@ -258,8 +286,10 @@ ParamValue check_value(const std::string& where, const ParamSpec& s, const Param
       auto l = std::get_if<std::vector<double>>(&raw);
       if (!l) throw bad(param_text(raw) + " is not a list of numbers");
       if (s.list_size && l->size() != s.list_size) throw bad("the list has " + std::to_string(l->size()) + " entries");
-      for (double d : *l)
+      for (double d : *l) {
         if (!std::isfinite(d)) throw bad("the list holds a non-finite number");
+        if (!in_range(d)) throw bad("the list holds " + number_text(d) + ", which is out of range");
+      }
       return raw;
     }
   }

@@ -32,18 +32,23 @@ struct ParamSpec {
   std::string unit;                  // "mm", "deg", "" ...
   std::string help;
 
-  std::string range_text() const;  // "(0, inf) mm", "one of heat, exact, height"
+  std::string range_text() const;     // "(0, inf) mm", "one of heat, exact, height"
+  std::string interval_text() const;  // "(0, inf)": min and max alone
 };
 
 // Spec builders, so that a stage's parameter table reads as a table.
 ParamSpec number_param(std::string key, double def, double min, double max, std::string unit, std::string help,
                        bool min_exclusive = false);
 // A number that may be left "none" (the default): an option that is off unless given.
-ParamSpec optional_number_param(std::string key, double min, double max, std::string unit, std::string help);
+ParamSpec optional_number_param(std::string key, double min, double max, std::string unit, std::string help,
+                                bool min_exclusive = false);
 ParamSpec integer_param(std::string key, std::int64_t def, std::int64_t min, std::int64_t max, std::string help);
 ParamSpec bool_param(std::string key, bool def, std::string help);
 ParamSpec choice_param(std::string key, std::string def, std::vector<std::string> choices, std::string help);
-ParamSpec list_param(std::string key, std::vector<double> def, std::size_t size, std::string unit, std::string help);
+// A list of numbers; `size` 0 for any length; every entry within [min, max] (or (min, max]).
+ParamSpec list_param(std::string key, std::vector<double> def, std::size_t size, std::string unit, std::string help,
+                     double min = -std::numeric_limits<double>::infinity(),
+                     double max = std::numeric_limits<double>::infinity(), bool min_exclusive = false);
 
 struct StageEntry {
   std::string name;                 // "field": runs isolayer-field, writes DIR/field.h5

@@ -36,7 +36,8 @@ namespace {
 
 nlohmann::json params_json(const Params& p) {
   nlohmann::json j = nlohmann::json::object();
-  for (const auto& [key, v] : p.values()) std::visit([&](const auto& x) { j[key] = x; }, v);
+  // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
+  for (const auto& entry : p.values()) std::visit([&](const auto& x) { j[entry.first] = x; }, entry.second);
   return j;
 }
 

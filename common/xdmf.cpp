@@ -1,8 +1,12 @@
 #include "xdmf.h"
 
 #include <fstream>
+#include <regex>
 #include <sstream>
-#include <stdexcept>
+
+#include "error.h"
+#include "h5file.h"
+#include "text_file.h"
 
 namespace isolayer::xdmf {
 namespace {
@@ -43,15 +47,53 @@ void write_sidecar(const std::filesystem::path& artefact, const std::vector<Grid
     x << "    </Grid>\n";
   }
   x << "  </Domain>\n</Xdmf>\n";
-  const auto path = sidecar_path(artefact);
-  auto temp = path;
-  temp += ".tmp";
-  {
-    std::ofstream out(temp);
-    out << x.str();
-    if (!out) throw std::runtime_error(temp.string() + ": cannot be written");
+  write_text_atomically(sidecar_path(artefact), x.str());
+}
+
+namespace {
+
+std::string read_whole(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot be read");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string shape_text(const h5::Shape& shape) {
+  std::string t;
+  for (auto d : shape) {
+    if (!t.empty()) t += ' ';
+    t += std::to_string(d);
   }
-  std::filesystem::rename(temp, path);
+  return t;
+}
+
+}  // namespace
+
+SidecarCheck check_sidecar(const std::filesystem::path& artefact) {
+  const auto path = sidecar_path(artefact);
+  const std::string xml = read_whole(path);
+  const h5::Reader r(artefact);
+  SidecarCheck c;
+  static const std::regex grid(R"re(<Grid\b)re");
+  c.grids = static_cast<std::size_t>(std::distance(std::sregex_iterator(xml.begin(), xml.end(), grid), std::sregex_iterator()));
+  // The items write_sidecar writes: <DataItem Dimensions="n m" ... Format="HDF">file:/dataset</DataItem>
+  static const std::regex item(R"re(<DataItem\s+Dimensions="([^"]*)"[^>]*Format="HDF"[^>]*>([^<:]*):/?([^<]*)</DataItem>)re");
+  const std::string file = artefact.filename().string();
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), item); it != std::sregex_iterator(); ++it) {
+    ++c.items;
+    const std::string dims = (*it)[1], named = (*it)[2], dataset = (*it)[3];
+    if (named != file) {
+      c.problems.push_back(path.filename().string() + ": refers to " + named + ", not " + file);
+    } else if (!r.has(dataset)) {
+      c.problems.push_back(path.filename().string() + ": dataset " + dataset + " is not in " + file);
+    } else if (const std::string actual = shape_text(r.info(dataset).shape); actual != dims) {
+      c.problems.push_back(path.filename().string() + ": " + dataset + " is stated " + dims + " but is " + actual);
+    }
+  }
+  if (c.grids == 0 || c.items == 0) c.problems.push_back(path.filename().string() + ": holds no grid or no data item");
+  return c;
 }
 
 }  // namespace isolayer::xdmf

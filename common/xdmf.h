@@ -36,4 +36,14 @@ void write_sidecar(const std::filesystem::path& artefact, const std::vector<Grid
 // The sidecar path of an artefact.
 std::filesystem::path sidecar_path(const std::filesystem::path& artefact);
 
+// A sidecar checked against its artefact: every data item names a dataset of that file which
+// exists with the dimensions the item states (what a reader such as ParaView needs).
+struct SidecarCheck {
+  std::size_t grids = 0;
+  std::size_t items = 0;              // data items checked
+  std::vector<std::string> problems;  // one line each; empty when the sidecar matches
+};
+// Throws InputError when the sidecar or the artefact cannot be read.
+SidecarCheck check_sidecar(const std::filesystem::path& artefact);
+
 }  // namespace isolayer::xdmf

@@ -2,7 +2,7 @@
 # when it is missing, since the models are part of what is tested.
 include(GoogleTest)
 
-add_library(isolayer_test_support STATIC support/shapes.cpp support/cli.cpp)
+add_library(isolayer_test_support STATIC support/shapes.cpp support/cli.cpp support/artefact_seeds.cpp)
 target_include_directories(isolayer_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(isolayer_test_support PUBLIC isolayer_common GTest::gtest)
 target_compile_definitions(isolayer_test_support PUBLIC
@@ -23,7 +23,10 @@ isolayer_test(test_artefacts SOURCES test_h5file.cpp test_params.cpp)
 isolayer_test(test_geodesics SOURCES test_heat_geodesics.cpp LIBS isolayer_field isolayer_meshio)
 isolayer_test(test_field SOURCES test_field.cpp LIBS isolayer_field_io isolayer_meshio)
 isolayer_test(test_mesh_validation SOURCES test_mesh_validation.cpp LIBS isolayer_meshio)
-isolayer_test(test_runner SOURCES test_runner.cpp LIBS isolayer_field_io)
+isolayer_test(test_bad_inputs SOURCES test_bad_inputs.cpp LIBS isolayer_meshio nlohmann_json::nlohmann_json)
+isolayer_test(test_bad_params SOURCES test_bad_params.cpp)
+isolayer_test(test_corruption SOURCES test_corruption.cpp)
+isolayer_test(test_runner SOURCES test_runner.cpp LIBS isolayer_field_io isolayer_runner)
 
 # Solids built by CGAL booleans, for the tests that need branches, feet and holes.
 add_library(isolayer_test_csg STATIC support/csg.cpp)
@@ -33,4 +36,14 @@ isolayer_test(test_advancing_front SOURCES test_advancing_front.cpp LIBS isolaye
 isolayer_test(test_layers SOURCES test_layers.cpp LIBS isolayer_contours isolayer_field isolayer_fill_io isolayer_harmonic_io nlohmann_json::nlohmann_json)
 isolayer_test(test_printed_part SOURCES test_printed_part.cpp LIBS isolayer_slice isolayer_meshio)
 isolayer_test(test_slice SOURCES test_slice.cpp LIBS isolayer_slice_decomposition isolayer_meshio nlohmann_json::nlohmann_json)
+isolayer_test(test_post SOURCES test_post.cpp LIBS isolayer_post_io isolayer_runner nlohmann_json::nlohmann_json)
 isolayer_test(test_path SOURCES test_path.cpp LIBS isolayer_path_io isolayer_slice)
+
+# Seeing the plan: `isolayer inspect`, the sidecars opened by ParaView (pvbatch), the plots and
+# the HTML viewer in headless Chromium; external.cpp runs those Debian tools and reads PNGs.
+find_package(PNG REQUIRED)
+add_library(isolayer_test_external STATIC support/external.cpp)
+target_link_libraries(isolayer_test_external PUBLIC isolayer_test_support PRIVATE PNG::PNG)
+isolayer_test(test_inspect SOURCES test_inspect.cpp LIBS isolayer_test_external nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES})
+target_include_directories(test_inspect PRIVATE ${HDF5_INCLUDE_DIRS})
+isolayer_test(test_viewer SOURCES test_viewer.cpp LIBS isolayer_test_external isolayer_viewer nlohmann_json::nlohmann_json)

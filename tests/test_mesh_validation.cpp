@@ -529,12 +529,12 @@ TEST(MeshValidation, AsciiStlWithoutEnd) {
 }
 
 TEST(MeshValidation, OffAndPlyWithHugeCountsAndNoData) {
-  expect_rejected(bad_file("huge.off", "OFF\n4000000000 4000000000 0\n"), "not a readable off mesh");
+  expect_rejected(bad_file("huge.off", "OFF\n4000000000 4000000000 0\n"), "the OFF header declares 4000000000 vertices");
   expect_rejected(bad_file("huge.ply",
                            "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
                            "property float y\nproperty float z\nelement face 4000000000\n"
                            "property list uchar int vertex_indices\nend_header\n"),
-                  "not a readable ply mesh");
+                  "the PLY header declares more elements than the file holds");
 }
 
 // --- Accepted inputs -----------------------------------------------------------------------

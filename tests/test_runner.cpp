@@ -3,14 +3,18 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "child_process.h"
 #include "cli.h"
 #include "h5file.h"
 #include "hash.h"
+#include "params.h"
 
 #include <regex>
 
@@ -25,37 +29,83 @@ const std::string kEpoch = "SOURCE_DATE_EPOCH=1700000000";
 // The embedded demo part: small, with a real overhang, every stage runs on it in seconds.
 std::string demo_part() { return std::string(ISOLAYER_SOURCE_DIR) + "/data/demo/mushroom.stl"; }
 
-test::Run run(const std::filesystem::path& out, std::vector<std::string> extra = {}) {
+test::Run run_demo(const std::filesystem::path& out, std::vector<std::string> extra = {}) {
   std::vector<std::string> args = {"run", demo_part(), "-o", out.string()};
   args.insert(args.end(), extra.begin(), extra.end());
   return test::run_program("isolayer", args, {kEpoch});
 }
 
-// Starts the runner, kills it with SIGKILL after `delay`, waits for it.
-void run_and_kill(const std::filesystem::path& out, std::chrono::milliseconds delay) {
+// Starts the runner with its stderr on a pipe and waits for the line saying `stage` is
+// running (or, where `stage` is up to date, for the next stage that runs), lets it run
+// `delay` more and kills it with SIGKILL (its stage process dies with it: PR_SET_PDEATHSIG).
+// Returns false when the run ended before that moment came.
+bool run_and_kill(const std::filesystem::path& out, const std::string& stage, std::chrono::milliseconds delay) {
   const std::string bin = std::string(ISOLAYER_BIN_DIR) + "/isolayer";
-  std::vector<std::string> args = {bin, "run", demo_part(), "-o", out.string(), "-q"};
+  std::vector<std::string> args = {bin, "run", demo_part(), "-o", out.string()};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
+  int fd[2];
+  EXPECT_EQ(pipe(fd), 0);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fd[1], STDERR_FILENO);
+  posix_spawn_file_actions_addclose(&actions, fd[0]);
   pid_t pid;
-  ASSERT_EQ(posix_spawn(&pid, bin.c_str(), nullptr, nullptr, argv.data(), environ), 0);
-  std::this_thread::sleep_for(delay);
-  kill(pid, SIGKILL);
+  EXPECT_EQ(posix_spawn(&pid, bin.c_str(), &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  close(fd[1]);
+  FILE* err = fdopen(fd[0], "r");
+  bool due = false, killed = false;
+  char line[4096];
+  while (fgets(line, sizeof line, err)) {
+    const std::string l = line;
+    if (l.find(" " + stage + ": up to date") != std::string::npos) due = true;  // kill in the next stage instead
+    if (l.find(": running") != std::string::npos && (due || l.find(" " + stage + ": running") != std::string::npos)) {
+      std::this_thread::sleep_for(delay);
+      kill(pid, SIGKILL);
+      killed = true;
+      break;
+    }
+  }
   int status;
   waitpid(pid, &status, 0);
+  fclose(err);
+  return killed && WIFSIGNALED(status);
+}
+
+// Every file of `a` and `b` byte for byte (report.json without its timings), and the same
+// file names; the final output of the pipeline (print.gcode, once post is a stage) among them.
+void expect_same_outputs(const std::filesystem::path& a, const std::filesystem::path& b, const std::string& what) {
+  const auto files = test::files_in(a);
+  EXPECT_EQ(test::files_in(b), files) << what;
+  for (const auto& f : files) {
+    if (f == "report.json") {
+      auto ra = nlohmann::json::parse(test::read_text(a / f)), rb = nlohmann::json::parse(test::read_text(b / f));
+      ra.erase("timing_s"), rb.erase("timing_s");
+      EXPECT_EQ(ra, rb) << f << ", " << what;
+    } else {
+      EXPECT_EQ(hash_file(a / f), hash_file(b / f)) << f << ", " << what;
+    }
+  }
+  for (const auto& stage : load_pipeline({}, {}).stages) {
+    EXPECT_TRUE(std::filesystem::exists(a / (stage.name + ".h5"))) << stage.name;
+    if (stage.name == "post") EXPECT_TRUE(std::filesystem::exists(a / "print.gcode"));
+  }
 }
 
 }  // namespace
 
 TEST(Runner, RunsThenResumesWithoutRedoingWork) {
   const auto out = test::temp_dir("runner") / "out";
-  const auto first = run(out);
+  const auto first = run_demo(out);
   ASSERT_EQ(first.status, 0) << first.err;
   EXPECT_EQ(test::files_in(out),
             (std::vector<std::string>{"contours.h5", "contours.xmf", "field.h5", "field.xmf", "fill.h5", "fill.xmf",
-                                      "harmonic.h5", "harmonic.xmf", "report.json", "slice.h5", "slice.xmf"}));
+                                      "harmonic.h5", "harmonic.xmf", "path.h5", "path.xmf", "post.h5", "print.bc.gcode",
+                                      "print.gcode", "report.json", "slice.h5", "slice.xmf"}));
+  EXPECT_TRUE(nlohmann::json::parse(test::read_text(out / "report.json"))["gcode"].contains("estimated_time_s"));
   const auto report = nlohmann::json::parse(test::read_text(out / "report.json"));
   EXPECT_EQ(report["model"]["file"], "mushroom.stl");
   EXPECT_EQ(report["model"]["genus"], 0);
@@ -70,65 +120,111 @@ TEST(Runner, RunsThenResumesWithoutRedoingWork) {
   EXPECT_TRUE(report["timing_s"].contains("total"));
   const auto before = hash_file(out / "field.h5");
 
-  const auto second = run(out);
+  const auto second = run_demo(out);
   ASSERT_EQ(second.status, 0) << second.err;
   EXPECT_NE(second.err.find("field: up to date"), std::string::npos) << second.err;
   EXPECT_EQ(hash_file(out / "field.h5"), before);
 
-  const auto changed = run(out, {"--set", "field.heat_time_factor=2"});
+  const auto changed = run_demo(out, {"--set", "field.heat_time_factor=2"});
   ASSERT_EQ(changed.status, 0) << changed.err;
   EXPECT_NE(changed.err.find("field: running (parameters changed)"), std::string::npos) << changed.err;
   EXPECT_NE(hash_file(out / "field.h5"), before);
 
-  const auto forced = run(out, {"--set", "field.heat_time_factor=2", "--force"});
+  const auto forced = run_demo(out, {"--set", "field.heat_time_factor=2", "--force"});
   EXPECT_NE(forced.err.find("field: running (forced)"), std::string::npos) << forced.err;
-  const auto from = run(out, {"--set", "field.heat_time_factor=2", "--from", "field"});
+  const auto from = run_demo(out, {"--set", "field.heat_time_factor=2", "--from", "field"});
   EXPECT_NE(from.err.find("field: running (forced)"), std::string::npos) << from.err;
 }
 
+// A damaged field.h5 (a byte flipped, the file cut short, or the file fuzz_artefact_reader
+// found, which crashes the HDF5 library when its attributes are listed) is detected and rebuilt.
 TEST(Runner, ACorruptedArtefactIsRebuiltNotTrusted) {
   const auto out = test::temp_dir("corrupt") / "out";
-  ASSERT_EQ(run(out).status, 0);
+  ASSERT_EQ(run_demo(out).status, 0);
   const auto good = hash_file(out / "field.h5");
-  std::string bytes = test::read_text(out / "field.h5");
-  bytes[bytes.size() / 2] ^= 0x5a;
-  test::write_text(out / "field.h5", bytes);
-  const auto again = run(out);
-  ASSERT_EQ(again.status, 0) << again.err;
-  EXPECT_NE(again.err.find("field: running (invalid"), std::string::npos) << again.err;
-  EXPECT_EQ(hash_file(out / "field.h5"), good);
+  const std::string bytes = test::read_text(out / "field.h5");
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] ^= 0x5a;
+  const std::string fuzzed = test::read_text(std::string(ISOLAYER_SOURCE_DIR) + "/tests/data/fuzz/hdf5_attribute_iterate_crash.h5");
+  ASSERT_FALSE(fuzzed.empty());
+  for (const auto& [what, damaged] : std::vector<std::pair<std::string, std::string>>{
+           {"a flipped byte", flipped}, {"cut in half", bytes.substr(0, bytes.size() / 2)}, {"HDF5-crashing", fuzzed}}) {
+    test::write_text(out / "field.h5", damaged);
+    const auto again = run_demo(out);
+    ASSERT_EQ(again.status, 0) << what << ": " << again.err;
+    EXPECT_NE(again.err.find("field: running (invalid"), std::string::npos) << what << ": " << again.err;
+    EXPECT_EQ(hash_file(out / "field.h5"), good) << what;
+  }
 }
 
-TEST(Runner, KilledAtAnyMomentThenRestartedGivesIdenticalOutput) {
+// The runner checks existing artefacts in a child process: a crash there (the HDF5 library
+// on a damaged file) is an answer, "crashed", and the runner goes on to rebuild.
+TEST(Runner, ACrashWhileCheckingAnArtefactIsContained) {
+  EXPECT_EQ(run::run_isolated([]() -> std::optional<std::string> {
+              std::raise(SIGSEGV);
+              return std::nullopt;
+            }),
+            "crashed: signal " + std::to_string(SIGSEGV));
+  EXPECT_EQ(run::run_isolated([] { return std::optional<std::string>("parameters changed"); }), "parameters changed");
+  EXPECT_EQ(run::run_isolated([] { return std::optional<std::string>(); }), std::nullopt);
+}
+
+// Twenty SIGKILLs spread over the stages of the pipeline (each stage's share by its time in
+// a clean run), one after another on the same directory, each followed by a restart: after
+// every kill each file that looks complete is the clean run's (writes are atomic), and the
+// run that finally completes gives the clean run's files byte for byte.
+TEST(Runner, KilledAtTwentyMomentsThenRestartedGivesIdenticalOutput) {
   const auto clean = test::temp_dir("clean") / "out";
-  ASSERT_EQ(run(clean).status, 0);
-  const auto artefacts = test::files_in(clean);
-  // Moments spread over the whole run (about four seconds for the demo part on two cores).
-  for (int ms : {0, 10, 40, 100, 200, 350, 500, 800, 1200, 1800, 2500, 3300}) {
-    const auto out = test::temp_dir("killed") / "out";
-    run_and_kill(out, std::chrono::milliseconds(ms));
-    const auto resumed = run(out);
-    ASSERT_EQ(resumed.status, 0) << "killed after " << ms << " ms: " << resumed.err;
-    for (const auto& f : artefacts)
-      if (f.ends_with(".h5")) EXPECT_EQ(hash_file(out / f), hash_file(clean / f)) << f << ", killed after " << ms << " ms";
-    for (const auto& f : test::files_in(out)) EXPECT_EQ(f.find(".tmp"), std::string::npos) << f;
+  ASSERT_EQ(run_demo(clean).status, 0);
+  const auto timing = nlohmann::json::parse(test::read_text(clean / "report.json"))["timing_s"];
+  const auto stages = load_pipeline({}, {}).stages;
+  constexpr int kMoments = 20;
+  const auto out = test::temp_dir("killed") / "out";
+  int kills = 0;
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    const std::string& stage = stages[k].name;
+    const int count = kMoments / static_cast<int>(stages.size()) + (static_cast<int>(k) < kMoments % static_cast<int>(stages.size()));
+    for (int j = 0; j < count; ++j) {
+      // From the stage's start to 70 % of its clean time (later ones could miss it).
+      const auto delay = std::chrono::milliseconds(static_cast<int>(700.0 * timing.value(stage, 0.0) * j / count));
+      const std::string moment = stage + " + " + std::to_string(delay.count()) + " ms";
+      EXPECT_TRUE(run_and_kill(out, stage, delay)) << "the run ended before " << moment;
+      ++kills;
+      for (const auto& f : test::files_in(out))
+        if (f.ends_with(".h5")) EXPECT_EQ(hash_file(out / f), hash_file(clean / f)) << f << " after a kill at " << moment;
+    }
   }
+  EXPECT_EQ(kills, kMoments);
+  const auto resumed = run_demo(out);
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  expect_same_outputs(clean, out, "after 20 kills and a restart");
+  for (const auto& f : test::files_in(out)) EXPECT_EQ(f.find(".tmp"), std::string::npos) << f;
+}
+
+// The same input gives the same files byte for byte with one TBB thread and with two, in two
+// separate runs (SOURCE_DATE_EPOCH fixes the one time stamp, `created`).
+TEST(Runner, OneAndTwoThreadsGiveByteIdenticalOutputs) {
+  const auto one = test::temp_dir("threads1") / "out";
+  const auto two = test::temp_dir("threads2") / "out";
+  ASSERT_EQ(run_demo(one, {"--threads", "1"}).status, 0);
+  ASSERT_EQ(run_demo(two, {"--threads", "2"}).status, 0);
+  expect_same_outputs(one, two, "--threads 1 against --threads 2");
 }
 
 TEST(Runner, BadParametersAreRefusedBeforeAnythingRuns) {
   const auto dir = test::temp_dir("badparams");
   const auto out = dir / "out";
-  auto r = run(out, {"--set", "process.tau0_mm=-1"});
+  auto r = run_demo(out, {"--set", "process.tau0_mm=-1"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("process.tau0_mm"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out));
-  r = run(out, {"--set", "field.no_such_key=1"});
+  r = run_demo(out, {"--set", "field.no_such_key=1"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("unknown parameter 'field.no_such_key'"), std::string::npos) << r.err;
-  r = run(out, {"--set", "slicer.speed=1"});
+  r = run_demo(out, {"--set", "slicer.speed=1"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("unknown section [slicer]"), std::string::npos) << r.err;
-  r = run(out, {"--only", "nothing"});
+  r = run_demo(out, {"--only", "nothing"});
   EXPECT_EQ(r.status, 2);
   EXPECT_FALSE(std::filesystem::exists(out));
 }
@@ -147,7 +243,7 @@ TEST(Runner, BadMeshStopsWithTheStagesMessageAndLeavesNothing) {
 
 TEST(Runner, XdmfSidecarsPointAtDatasetsOfTheirShape) {
   const auto out = test::temp_dir("xdmf") / "out";
-  ASSERT_EQ(run(out).status, 0);
+  ASSERT_EQ(run_demo(out).status, 0);
   int items = 0;
   for (const char* stage : {"field", "contours", "fill", "harmonic", "slice"}) {
     const auto xmf = out / (std::string(stage) + ".xmf");
@@ -172,7 +268,7 @@ TEST(Runner, XdmfSidecarsPointAtDatasetsOfTheirShape) {
 TEST(Runner, CurvedLayerStagesRefuseBadParametersAndMissingInputs) {
   const auto dir = test::temp_dir("stageparams");
   const auto out = dir / "out";
-  ASSERT_EQ(run(out).status, 0);
+  ASSERT_EQ(run_demo(out).status, 0);
   // ε0 must be positive.
   auto r = test::run_program("isolayer-fill", {(out / "contours.h5").string(), "-o", (dir / "f.h5").string(),
                                                "--set", "fill.chordal_error_mm=0"});

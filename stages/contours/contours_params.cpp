@@ -8,7 +8,8 @@ std::vector<ParamSpec> param_specs() {
   return {
       number_param("tolerance", 0.01, 0.0, 1.0, "", "Eq. 10 search ends when |τ̄ - τ0| <= tolerance · τ0", true),
       integer_param("max_iterations", 12, 1, 100, "Eq. 10 iterations per level at most"),
-      list_param("levels_mm", {}, 0, "mm", "explicit iso-levels instead of Eq. 10 (increasing, inside (0, δ*max))"),
+      list_param("levels_mm", {}, 0, "mm", "explicit iso-levels instead of Eq. 10 (increasing, inside (0, δ*max))", 0.0,
+                 std::numeric_limits<double>::infinity(), true),
   };
 }
 

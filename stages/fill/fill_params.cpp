@@ -6,7 +6,8 @@ namespace isolayer::fill {
 
 std::vector<ParamSpec> param_specs() {
   return {
-      optional_number_param("edge_mm", 0.0, 100.0, "mm", "target edge length of layer meshes (default: process.step_over_mm)"),
+      optional_number_param("edge_mm", 0.0, 100.0, "mm", "target edge length of layer meshes (default: process.step_over_mm)",
+                            true),
       number_param("chordal_error_mm", 0.05, 0.0, 10.0, "mm", "ε0: largest distance between a loop's spline and its chords", true),
       choice_param("triangulation", "delaunay", {"delaunay", "advancing_front"},
                    "CGAL Delaunay refinement (quality bound), or the paper's advancing front (Fig. 9) with Delaunay flips"),

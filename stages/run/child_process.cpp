@@ -51,4 +51,40 @@ ChildResult run_child(const std::filesystem::path& program, const std::vector<st
   return result;
 }
 
+std::optional<std::string> run_isolated(const std::function<std::optional<std::string>()>& check) {
+  int fd[2];
+  if (::pipe(fd) != 0) throw std::runtime_error("pipe failed");
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {  // the answer as one byte (0: none, 1: a text follows) and the text
+    ::close(fd[0]);
+    std::string answer = "0";
+    try {
+      if (const auto r = check()) answer = "1" + *r;
+    } catch (const std::exception& e) {
+      answer = std::string("1internal error: ") + e.what();
+    }
+    for (std::size_t at = 0; at < answer.size();) {
+      const ssize_t n = ::write(fd[1], answer.data() + at, answer.size() - at);
+      if (n <= 0) ::_exit(1);
+      at += static_cast<std::size_t>(n);
+    }
+    ::_exit(0);
+  }
+  ::close(fd[1]);
+  std::string answer;
+  char buf[4096];
+  ssize_t n;
+  while ((n = ::read(fd[0], buf, sizeof buf)) > 0 || (n < 0 && errno == EINTR))
+    if (n > 0) answer.append(buf, static_cast<std::size_t>(n));
+  ::close(fd[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) throw std::runtime_error("waitpid failed");
+  if (WIFSIGNALED(status)) return "crashed: signal " + std::to_string(WTERMSIG(status));
+  if (answer.empty() || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return "crashed: no answer";
+  if (answer[0] == '0') return std::nullopt;
+  return answer.substr(1);
+}
+
 }  // namespace isolayer::run

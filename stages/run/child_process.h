@@ -1,6 +1,8 @@
 #pragma once
 // Running a stage executable as a child process.
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +17,12 @@ struct ChildResult {
 // when `capture_stdout`. The child is killed if the runner dies (so a killed run leaves no
 // stage running behind it).
 ChildResult run_child(const std::filesystem::path& program, const std::vector<std::string>& args, bool capture_stdout);
+
+// Runs `check` in a forked copy of this process and returns what it returned there. Reading
+// a damaged artefact can crash the HDF5 library itself (HDF5 1.10 has such bugs, found by
+// fuzz_artefact_reader); in a child that crash gives the text "crashed: signal N" instead
+// of killing the runner, so the file is rebuilt.
+std::optional<std::string> run_isolated(const std::function<std::optional<std::string>()>& check);
 
 // The directory of the running executable (where the stage executables are).
 std::filesystem::path executable_dir();

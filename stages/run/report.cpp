@@ -1,5 +1,7 @@
 #include "report.h"
 
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include "h5file.h"
@@ -21,6 +23,58 @@ nlohmann::json report_fragment(const std::filesystem::path& artefact) {
   const auto text = r.string_attribute("", "report");
   if (!text) return nlohmann::json::object();
   return nlohmann::json::parse(*text);
+}
+
+namespace {
+
+std::string number(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+std::string percent(const nlohmann::json& j) { return number(100 * j.value("fraction_above", 0.0), 2) + " %"; }
+
+std::string duration(double seconds) {
+  const long minutes = std::lround(seconds / 60);
+  return minutes >= 60 ? std::to_string(minutes / 60) + " h " + std::to_string(minutes % 60) + " min"
+                       : std::to_string(minutes) + " min";
+}
+
+// The value at a /-separated path, or null.
+const nlohmann::json& at(const nlohmann::json& j, const std::string& path) {
+  static const nlohmann::json none;
+  const nlohmann::json::json_pointer p("/" + path);
+  return j.contains(p) ? j.at(p) : none;
+}
+
+}  // namespace
+
+std::vector<std::string> summary_lines(const nlohmann::json& r) {
+  std::vector<std::string> lines;
+  if (const auto& l = at(r, "layers"); l.is_object()) {
+    const auto& t = at(l, "thickness_mm");
+    lines.push_back("layers: " + l.value("count", nlohmann::json(0)).dump() +
+                    (t.is_object() ? ", thickness " + number(t.value("min", 0.0), 2) + " / " + number(t.value("median", 0.0), 2) +
+                                         " / " + number(t.value("max", 0.0), 2) + " mm (min / median / max)"
+                                   : std::string()));
+  }
+  if (const auto& h = at(r, "ht"); h.is_object() && h.contains("curved")) {
+    std::string s = "HT > " + number(h.value("threshold", 0.0), 2) + ": curved " + percent(h["curved"]) + " of boundary points (p99 " +
+                    number(h["curved"].value("p99", 0.0), 2) + ")";
+    if (h.contains("planar"))
+      s += ", planar " + percent(h["planar"]) + " (p99 " + number(h["planar"].value("p99", 0.0), 2) + ")";
+    lines.push_back(s);
+  }
+  if (const auto& p = at(r, "path"); p.is_object())
+    lines.push_back("path: " + number(p.value("length_mm", 0.0), 0) + " mm, " + p.value("points", nlohmann::json(0)).dump() +
+                    " points, " + p.value("passes", nlohmann::json(0)).dump() + " passes");
+  if (const auto& g = at(r, "gcode"); g.is_object()) {
+    lines.push_back("filament: " + number(g.value("filament_mm", 0.0) / 1000, 2) + " m (" +
+                    number(g.value("extruded_volume_mm3", 0.0) / 1000, 1) + " cm³); estimated print time " +
+                    duration(g.value("estimated_time_s", 0.0)) + "; " + g.value("file", std::string()));
+  }
+  return lines;
 }
 
 void write_report(const std::filesystem::path& path, const nlohmann::json& report) {

@@ -16,6 +16,10 @@ void merge_report(nlohmann::json& report, const nlohmann::json& fragment);
 // The fragment an artefact carries (empty when it has none).
 nlohmann::json report_fragment(const std::filesystem::path& artefact);
 
+// A few lines for people at the end of a run: layers, HT curved against planar, path length,
+// filament and estimated time, each when the report has it.
+std::vector<std::string> summary_lines(const nlohmann::json& report);
+
 // Writes the report atomically (temporary file, then rename).
 void write_report(const std::filesystem::path& path, const nlohmann::json& report);
 

@@ -1,5 +1,6 @@
 #include "runner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -9,6 +10,7 @@
 #include "child_process.h"
 #include "error.h"
 #include "h5file.h"
+#include "hash.h"
 #include "log.h"
 #include "params.h"
 #include "process_params.h"
@@ -90,13 +92,25 @@ std::string seconds_text(double s) {
   return buf;
 }
 
-}  // namespace
+// Files a stage wrote beside its artefact (h5::kAttrSideFiles) must still be there, unchanged.
+std::optional<std::string> side_files_reason(const h5::Reader& r, const std::filesystem::path& output) {
+  const auto text = r.string_attribute("", h5::kAttrSideFiles);
+  if (!text) return std::nullopt;
+  const auto files = nlohmann::json::parse(*text, nullptr, false);
+  if (!files.is_object()) return std::string("its side_files attribute is not a JSON object");
+  for (const auto& [name, hash] : files.items()) {
+    const auto file = output.parent_path() / name;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec)) return "side file " + name + " is missing";
+    if (!hash.is_string() || hex64(hash_file(file)) != hash.get<std::string>()) return "side file " + name + " changed";
+  }
+  return std::nullopt;
+}
 
-std::optional<std::string> stale_reason(const std::filesystem::path& output, const std::string& stage,
-                                        const std::string& params_hash, const std::string& build,
-                                        const std::vector<std::filesystem::path>& inputs) {
-  std::error_code ec;
-  if (!std::filesystem::exists(output, ec)) return "no output yet";
+// stale_reason's checks, in this process.
+std::optional<std::string> stale_reason_here(const std::filesystem::path& output, const std::string& stage,
+                                             const std::string& params_hash, const std::string& build,
+                                             const std::vector<std::filesystem::path>& inputs) {
   try {
     const h5::Reader r(output);
     // A stage's file is named after the stage; the artefact it holds names its schema
@@ -113,11 +127,49 @@ std::optional<std::string> stale_reason(const std::filesystem::path& output, con
     if (r.string_attribute("", h5::kAttrToolVersion).value_or("") != kToolVersion) return "made by another version";
     if (p.build != build) return "made by another build";
     if (p.params_hash != params_hash) return "parameters changed";
+    if (auto why = side_files_reason(r, output)) return why;
     if (p.inputs_hash != inputs_hash(inputs)) return "inputs changed";
   } catch (const InputError& e) {
     return std::string("invalid (") + e.what() + ")";
   }
   return std::nullopt;
+}
+}  // namespace
+
+std::optional<std::string> stale_reason(const std::filesystem::path& output, const std::string& stage,
+                                        const std::string& params_hash, const std::string& build,
+                                        const std::vector<std::filesystem::path>& inputs) {
+  std::error_code ec;
+  if (!std::filesystem::exists(output, ec)) return "no output yet";
+  // In a child process: HDF5 itself may crash on a damaged file, which must then be rebuilt.
+  const auto reason = run_isolated([&] { return stale_reason_here(output, stage, params_hash, build, inputs); });
+  if (reason && reason->starts_with("crashed: "))
+    return "invalid (reading it " + *reason + " in the HDF5 library: damaged)";
+  return reason;
+}
+
+
+std::vector<StageStatus> pipeline_status(const RunOptions& o) {
+  const PipelineConfig config = load_pipeline(o.pipeline, o.overrides);
+  check_sections(config);
+  std::vector<StageStatus> out;
+  for (const auto& s : plan(o, config)) {
+    StageStatus st;
+    st.stage = s.entry.name;
+    st.inputs = s.entry.inputs;
+    st.output = s.output;
+    st.inputs_checked = !o.mesh.empty() || std::find(st.inputs.begin(), st.inputs.end(), "mesh") == st.inputs.end();
+    if (st.inputs_checked) {
+      st.stale = stale_reason(s.output, s.entry.name, s.params_hash, s.build, s.inputs);
+    } else {
+      // stale_reason compares the inputs last, so against no inputs at all "inputs changed"
+      // means that every other check passed.
+      st.stale = stale_reason(s.output, s.entry.name, s.params_hash, s.build, {});
+      if (st.stale == "inputs changed") st.stale.reset();
+    }
+    out.push_back(std::move(st));
+  }
+  return out;
 }
 
 int run_pipeline(const RunOptions& o) {
@@ -131,7 +183,9 @@ int run_pipeline(const RunOptions& o) {
     (void)resolve_process_params(config);
     std::error_code ec;
     if (!std::filesystem::is_regular_file(o.mesh, ec))
-      throw InputError(o.mesh.string() + (std::filesystem::exists(o.mesh, ec) ? ": is not a regular file" : ": no such file"));
+      throw InputError(o.mesh.string() + (std::filesystem::is_directory(o.mesh, ec) ? ": is a directory, not a mesh file"
+                                          : std::filesystem::exists(o.mesh, ec)   ? ": is not a regular file"
+                                                                                  : ": no such file"));
     const std::vector<PlannedStage> stages = plan(o, config);
     const auto known = [&](const std::optional<std::string>& name, const char* flag) {
       if (!name) return;
@@ -190,6 +244,7 @@ int run_pipeline(const RunOptions& o) {
     report["timing_s"] = timing;
     report["tool_version"] = kToolVersion;
     write_report(o.out_dir / "report.json", report);
+    for (const auto& line : summary_lines(report)) log_line(line);
     log_line("done in " + seconds_text(total) + ": " + (o.out_dir / "report.json").string());
     return kExitOk;
   } catch (const InputError& e) {

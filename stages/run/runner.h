@@ -30,4 +30,16 @@ std::optional<std::string> stale_reason(const std::filesystem::path& output, con
 // Returns the exit status for the command line.
 int run_pipeline(const RunOptions& options);
 
+// Where each stage of the pipeline stands in options.out_dir, by the same rules as a run
+// (for `isolayer inspect DIR`). With no options.mesh, a stage reading the mesh is judged on
+// everything but the mesh itself (inputs_checked false).
+struct StageStatus {
+  std::string stage;
+  std::vector<std::string> inputs;  // as the pipeline names them ("mesh", "field")
+  std::filesystem::path output;
+  std::optional<std::string> stale;  // why it would run again; nullopt when done and up to date
+  bool inputs_checked = true;
+};
+std::vector<StageStatus> pipeline_status(const RunOptions& options);
+
 }  // namespace isolayer::run

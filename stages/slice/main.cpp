@@ -19,10 +19,13 @@ namespace {
 std::vector<ParamSpec> slice_params() {
   return {
       integer_param("max_rectifications", 6, 0, 50, "Eq. 11 rebuilds of a level at most"),
-      optional_number_param("voxel_mm", 0.0, 10.0, "mm", "thickness grid voxel (default: process.tau_min_mm)"),
+      optional_number_param("voxel_mm", 0.0, 10.0, "mm", "thickness grid voxel (default: 2 process.tau_min_mm)", true),
       optional_number_param("band_mm", 0.0, 100.0, "mm",
-                            "thickness grid band: distances are exact up to it (default: 4 process.tau0_mm)"),
+                            "thickness grid band: distances are exact up to it (default: 4 process.tau0_mm)", true),
       bool_param("planar_baseline", true, "also slice with planar layers for the HT comparison (Fig. 27)"),
+      choice_param("thickness_queries", "grid", {"grid", "trees"},
+                   "what answers the thickness queries: the OpenVDB grid with closest-triangle indices (AABB trees "
+                   "beyond its band), or the per-surface AABB trees alone; both are exact"),
   };
 }
 
@@ -36,8 +39,11 @@ void run(const StageContext& ctx) {
   o.tau_min = ctx.process.number("tau_min_mm");
   o.tau_max = ctx.process.number("tau_max_mm");
   o.max_rectifications = static_cast<int>(ctx.params.integer("max_rectifications"));
-  o.grid.voxel_size = ctx.params.optional_number("voxel_mm").value_or(o.tau_min);
+  // Distances are exact whatever the voxel (closest-triangle indices + descent, trees beyond
+  // the band); measured on the bunny, 2 τ_l gives the same thicknesses as τ_l in half the time.
+  o.grid.voxel_size = ctx.params.optional_number("voxel_mm").value_or(2 * o.tau_min);
   o.grid.band = ctx.params.optional_number("band_mm").value_or(4 * ctx.process.number("tau0_mm"));
+  o.grid.use_grid = ctx.params.choice("thickness_queries") == "grid";
   if (!(o.grid.voxel_size > 0) || !(o.grid.band > 2 * o.grid.voxel_size))
     throw InputError("slice.voxel_mm must be positive and slice.band_mm more than two voxels");
   const slice::Decomposition curved = slice::decompose(f, solid, o);
@@ -45,6 +51,9 @@ void run(const StageContext& ctx) {
   if (ctx.params.boolean("planar_baseline") && !curved.levels.empty()) {
     slice::DecompositionOptions p = o;
     p.fixed_interval = f.mesh.V.col(2).maxCoeff() / static_cast<double>(curved.levels.size() + 1);
+    // Planar layers need only their boundary points measured (HT): the trees alone do that
+    // with the same exact distances, without paying for each layer's narrow band.
+    p.grid.use_grid = false;
     planar = slice::decompose(f, solid, p);
   }
   int rectified = 0;

@@ -9,11 +9,13 @@
 
 namespace isolayer::test {
 
-Run run_program(const std::string& program, const std::vector<std::string>& args, const std::vector<std::string>& env) {
+Run run_program(const std::string& program, const std::vector<std::string>& args, const std::vector<std::string>& env,
+                const std::vector<std::string>& wrapper) {
   const auto dir = temp_dir("run");
   const auto out = dir / "stdout", err = dir / "stderr";
   std::string cmd;
   for (const auto& e : env) cmd += e + " ";
+  for (const auto& w : wrapper) cmd += "'" + w + "' ";
   cmd += "'" + std::string(ISOLAYER_BIN_DIR) + "/" + program + "'";
   for (const auto& a : args) cmd += " '" + a + "'";
   cmd += " >'" + out.string() + "' 2>'" + err.string() + "' </dev/null";

@@ -11,9 +11,10 @@ struct Run {
   std::string out, err;
 };
 
-// Runs build/bin/<program> with `args`, capturing stdout and stderr.
+// Runs build/bin/<program> with `args`, capturing stdout and stderr. `env` holds NAME=VALUE
+// assignments; `wrapper` a command the program runs under (e.g. {"setpriv", "--reuid=65534"}).
 Run run_program(const std::string& program, const std::vector<std::string>& args,
-                const std::vector<std::string>& env = {});
+                const std::vector<std::string>& env = {}, const std::vector<std::string>& wrapper = {});
 
 // A fresh empty directory under the system temp dir, removed at process exit.
 std::filesystem::path temp_dir(const std::string& name);

@@ -1,0 +1,247 @@
+#include "gstar_code.h"
+
+#include <Eigen/Geometry>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+#include "error.h"
+
+namespace isolayer::post {
+
+bool next_line(std::string_view& text, std::string_view& line) {
+  if (text.empty()) return false;
+  const auto nl = text.find('\n');
+  line = text.substr(0, nl);
+  text = nl == std::string_view::npos ? std::string_view() : text.substr(nl + 1);
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  return true;
+}
+
+std::string fixed(double value, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
+  std::string s(buf);
+  // A value that rounds to zero prints without its sign, so equal poses give equal text.
+  if (s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s.erase(0, 1);
+  return s;
+}
+
+Eigen::Vector3d rotation_vector(const Eigen::Vector3d& axis) {
+  const Eigen::Vector3d a = axis.normalized();
+  const Eigen::Vector3d cross = Eigen::Vector3d::UnitZ().cross(a);
+  const double s = cross.norm(), c = a.z();
+  const double angle = std::atan2(s, c);
+  if (angle < 1e-15) return Eigen::Vector3d::Zero();
+  if (s < 1e-15) return Eigen::Vector3d(angle, 0, 0);  // the antipode: about +X
+  return cross / s * angle;
+}
+
+Eigen::Vector3d axis_of_rotation_vector(const Eigen::Vector3d& rv) {
+  const double angle = rv.norm();
+  if (angle == 0) return Eigen::Vector3d::UnitZ();
+  return Eigen::AngleAxisd(angle, rv / angle) * Eigen::Vector3d::UnitZ();
+}
+
+namespace {
+
+constexpr std::string_view kEndMarker = "; end sequence";
+
+std::string pose_words(const Move& m) {
+  const Eigen::Vector3d rv = rotation_vector(m.axis);
+  std::string s;
+  const auto word = [&](char letter, double v, int decimals) {
+    if (!s.empty()) s += ' ';
+    s += letter;
+    s += fixed(v, decimals);
+  };
+  word('X', m.tip.x(), kPositionDecimals);
+  word('Y', m.tip.y(), kPositionDecimals);
+  word('Z', m.tip.z(), kPositionDecimals);
+  word('I', rv.x(), kRotationDecimals);
+  word('J', rv.y(), kRotationDecimals);
+  word('K', rv.z(), kRotationDecimals);
+  return s;
+}
+
+}  // namespace
+
+std::string layer_line(const LayerMark& l) {
+  return ";LAYER:" + std::to_string(l.order) + " DELTA:" + fixed(l.delta, kPositionDecimals) +
+         " PATCH:" + std::to_string(l.patch) + " PASS:" + std::to_string(l.pass) + "/" + std::to_string(l.pass_count);
+}
+
+namespace {
+
+std::string move_line(const Move& m) {
+  switch (m.kind) {
+    case Move::Kind::Layer: return layer_line(m.layer);
+    case Move::Kind::Travel: return "G0 " + pose_words(m);
+    case Move::Kind::Print:
+      return "G1 " + pose_words(m) + " E" + fixed(m.e, kExtrusionDecimals) + " F" + fixed(m.feed, kFeedDecimals);
+    case Move::Kind::Retract: return "G1 E" + fixed(m.e, kExtrusionDecimals) + " F" + fixed(m.feed, kFeedDecimals);
+  }
+  return {};
+}
+
+std::string fan_line(double percent) { return "M106 S" + std::to_string(static_cast<int>(std::lround(2.55 * percent))); }
+
+}  // namespace
+
+std::string start_sequence(const GStarSetup& s) {
+  std::string out = "; start sequence\n";
+  const std::string bed = fixed(s.bed_temperature_c, 0), nozzle = fixed(s.nozzle_temperature_c, 0);
+  if (s.bed_temperature_c > 0) out += "M140 S" + bed + "\n";
+  out += "M104 S" + nozzle + "\n";
+  if (s.bed_temperature_c > 0) out += "M190 S" + bed + "\n";
+  out += "M109 S" + nozzle + "\n";
+  if (s.home) out += "G28\n";
+  out += "M107\nG92 E0\n";
+  if (s.prime_mm > 0)
+    out += "G1 E" + fixed(s.prime_mm, kExtrusionDecimals) + " F" + fixed(s.prime_feed_mm_min, kFeedDecimals) + "\nG92 E0\n";
+  return out;
+}
+
+std::string end_sequence(const GStarSetup& s) {
+  std::string out = std::string(kEndMarker) + "\nM107\nM104 S0\n";
+  if (s.bed_temperature_c > 0) out += "M140 S0\n";
+  return out + "M84\n";
+}
+
+std::vector<double> elapsed_min(const std::vector<Move>& moves, double travel_feed) {
+  std::vector<double> t(moves.size(), 0.0);
+  for (std::size_t i = 1; i < moves.size(); ++i) {
+    const Move& m = moves[i];
+    const double length = (m.tip - moves[i - 1].tip).norm();
+    double dt = 0;
+    if (m.kind == Move::Kind::Print) dt = length / m.feed;
+    if (m.kind == Move::Kind::Travel) dt = length / travel_feed;
+    if (m.kind == Move::Kind::Retract) dt = std::abs(m.e - moves[i - 1].e) / m.feed;
+    t[i] = t[i - 1] + dt;
+  }
+  return t;
+}
+
+std::optional<std::string> fan_start(const Move& m, bool& fan_on, const GStarSetup& setup) {
+  // The first layers print without the fan, for adhesion to the bed.
+  if (fan_on || m.kind != Move::Kind::Layer || m.layer.order < 1 || setup.fan_percent <= 0) return std::nullopt;
+  fan_on = true;
+  return fan_line(setup.fan_percent);
+}
+
+std::string write_gstar(const std::vector<Move>& moves, const GStarSetup& setup) {
+  std::string out = "; isolayer G*-code 1\n; units: mm; rotation vector in radians; E absolute filament length in mm\nM82\n";
+  for (const auto& h : setup.header) out += "; " + h + "\n";
+  out += start_sequence(setup);
+  bool fan_on = false;
+  for (const auto& m : moves) {
+    out += move_line(m) + "\n";
+    if (const auto fan = fan_start(m, fan_on, setup)) out += *fan + "\n";
+  }
+  return out + end_sequence(setup);
+}
+
+namespace {
+
+struct LineReader {
+  std::string_view line;
+  const std::string& source;
+  std::size_t number;
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InputError(source + ":" + std::to_string(number) + ": " + what + " in '" + std::string(line) + "'");
+  }
+  // The number after `letter`, if the word is present.
+  std::optional<double> word(char letter) const {
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      if (line[i] != letter || (i > 0 && line[i - 1] != ' ')) continue;
+      double v = 0;
+      const char* begin = line.data() + i + 1;
+      const auto [end, ec] = std::from_chars(begin, line.data() + line.size(), v);
+      if (ec != std::errc() || (end != line.data() + line.size() && *end != ' ')) fail(std::string("bad number after ") + letter);
+      return v;
+    }
+    return std::nullopt;
+  }
+  double required(char letter) const {
+    const auto v = word(letter);
+    if (!v) fail(std::string("missing ") + letter);
+    return *v;
+  }
+  int field(std::string_view key) const {
+    const auto at = line.find(key);
+    if (at == std::string_view::npos) fail("missing " + std::string(key));
+    int v = 0;
+    const auto [end, ec] = std::from_chars(line.data() + at + key.size(), line.data() + line.size(), v);
+    if (ec != std::errc()) fail("bad " + std::string(key));
+    return v;
+  }
+};
+
+LayerMark parse_layer(const LineReader& r) {
+  LayerMark l;
+  l.order = r.field(";LAYER:");
+  l.patch = r.field("PATCH:");
+  l.pass = r.field("PASS:");
+  const auto slash = r.line.find('/', r.line.find("PASS:"));
+  if (slash == std::string_view::npos) r.fail("missing PASS j/n");
+  std::from_chars(r.line.data() + slash + 1, r.line.data() + r.line.size(), l.pass_count);
+  const auto d = r.line.find("DELTA:");
+  if (d == std::string_view::npos) r.fail("missing DELTA");
+  const auto [end, ec] = std::from_chars(r.line.data() + d + 6, r.line.data() + r.line.size(), l.delta);
+  if (ec != std::errc()) r.fail("bad DELTA");
+  return l;
+}
+
+void read_pose(const LineReader& r, Move& m) {
+  m.tip = {r.required('X'), r.required('Y'), r.required('Z')};
+  m.axis = axis_of_rotation_vector({r.required('I'), r.required('J'), r.required('K')});
+}
+
+}  // namespace
+
+std::vector<Move> parse_gstar(std::string_view text, const std::string& source) {
+  std::vector<Move> moves;
+  Move current;
+  bool started = false;
+  std::size_t number = 0;
+  for (std::string_view line; next_line(text, line);) {
+    ++number;
+    const LineReader r{line, source, number};
+    if (line.starts_with(";LAYER:")) {
+      started = true;
+      Move m = current;
+      m.kind = Move::Kind::Layer;
+      m.layer = parse_layer(r);
+      m.line = number;
+      moves.push_back(m);
+      continue;
+    }
+    // Motion in the start sequence (priming) and after the end marker is not part of the plan.
+    if (line == kEndMarker) break;
+    if (!started) continue;
+    const bool g0 = line.starts_with("G0 "), g1 = line.starts_with("G1 ");
+    if (!g0 && !g1) continue;
+    Move m = current;
+    if (g0) {
+      m.kind = Move::Kind::Travel;
+      read_pose(r, m);
+    } else if (r.word('X')) {
+      m.kind = Move::Kind::Print;
+      read_pose(r, m);
+      m.e = r.required('E');
+      m.feed = r.required('F');
+    } else {
+      m.kind = Move::Kind::Retract;
+      m.e = r.required('E');
+      m.feed = r.required('F');
+    }
+    m.line = number;
+    moves.push_back(m);
+    current = m;
+  }
+  return moves;
+}
+
+}  // namespace isolayer::post

@@ -1,0 +1,47 @@
+// isolayer-post path.h5 slice.h5 -o post.h5: the G*-code of Section 3 (print.gcode), the
+// machine G-code for a tilting-rotary table (print.<kinematics>.gcode) and the report figures.
+#include <sstream>
+
+#include "log.h"
+#include "path_io.h"
+#include "post_io.h"
+#include "post_params.h"
+#include "printer_files.h"
+#include "slice_io.h"
+#include "stage_cli.h"
+#include "version.h"
+
+using namespace isolayer;
+
+namespace {
+
+// The header of both files: what made them and every parameter in force.
+std::vector<std::string> header_lines(const StageContext& ctx) {
+  std::vector<std::string> lines = {std::string("made by isolayer-post ") + kToolVersion + " from " +
+                                    ctx.inputs.at(0).filename().string() + " and " + ctx.inputs.at(1).filename().string()};
+  std::istringstream params(ctx.provenance().params);
+  for (std::string line; std::getline(params, line);)
+    if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+
+void run(const StageContext& ctx) {
+  const post::PostOptions o = post::options_from(ctx.params);
+  const path::Toolpath toolpath = path::read_toolpath(ctx.inputs.at(0));
+  const slice::SliceLayers layers = slice::read_slice_layers(ctx.inputs.at(1));
+  const post::PrinterFiles files = post::make_printer_files(toolpath, layers.meshes, o, header_lines(ctx));
+  log_line(std::to_string(files.gstar_lines) + " G*-code lines, " + std::to_string(files.travel.travels) + " travels (" +
+           std::to_string(files.travel.lifted_higher) + " lifted higher, " + std::to_string(files.travel.over_the_top) +
+           " over the top)" + (files.machine ? ", " + std::to_string(files.machine->lines) + " machine lines" : ""));
+  if (files.travel.unresolved > 0)
+    log_line("warning: " + std::to_string(files.travel.unresolved) + " travels found no route clear of the printed part");
+  post::write_post(ctx.output, files, o.kinematics, ctx.process.number("filament_diameter_mm"), ctx.provenance());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const StageProgram program{"post", "G*-code (Section 3), machine G-code for a tilting-rotary table, and the report",
+                             {"PATH.h5", "SLICE.h5"}, post::param_specs(), run};
+  return stage_main(argc, argv, program);
+}

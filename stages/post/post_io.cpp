@@ -1,0 +1,104 @@
+#include "post_io.h"
+
+#include <unistd.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "hash.h"
+
+namespace isolayer::post {
+namespace {
+
+void write_text_atomically(const std::filesystem::path& path, const std::string& text) {
+  auto temp = path;
+  temp += ".tmp-" + std::to_string(::getpid());
+  {
+    std::ofstream out(temp, std::ios::binary);
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    if (!out) throw std::runtime_error(temp.string() + ": cannot be written");
+  }
+  std::filesystem::rename(temp, path);
+}
+
+nlohmann::json travel_json(const TravelStats& t) {
+  return {{"count", t.travels},         {"length_mm", t.travel_length_mm}, {"lifted_higher", t.lifted_higher},
+          {"over_the_top", t.over_the_top}, {"unresolved", t.unresolved}, {"max_lift_mm", t.max_lift_mm}};
+}
+
+nlohmann::json machine_json(const PrinterFiles& f, const std::string& kinematics) {
+  const MachineCode& m = *f.machine;
+  nlohmann::json j = {{"kinematics", kinematics},
+                      {"file", machine_file_name(kinematics)},
+                      {"lines", m.lines},
+                      {"added_by_subdivision", m.added_by_subdivision},
+                      {"singular_poses", m.singular_poses},
+                      {"max_deviation_mm", m.max_deviation_mm},
+                      {"estimated_time_s", 60 * m.time_min}};
+  if (f.replay)
+    j["replay"] = {{"poses", f.replay->matched},
+                   {"max_position_error_mm", f.replay->max_position_error},
+                   {"max_axis_error_rad", f.replay->max_axis_error},
+                   {"max_axis_error_singular_rad", f.replay->max_axis_error_singular},
+                   {"max_deviation_mm", f.replay->max_deviation}};
+  return j;
+}
+
+nlohmann::json report(const PrinterFiles& f, const std::string& kinematics, double filament_diameter) {
+  const double r = filament_diameter / 2;
+  nlohmann::json g = {{"file", kGStarFile},
+                      {"lines", f.gstar_lines},
+                      {"extruded_volume_mm3", f.travel.filament_mm * std::numbers::pi * r * r},
+                      {"filament_mm", f.travel.filament_mm},
+                      {"estimated_time_s", f.time_s},
+                      {"print_moves", f.print_moves},
+                      {"strokes", f.travel.strokes},
+                      {"print_length_mm", f.travel.print_length_mm},
+                      {"travel", travel_json(f.travel)}};
+  if (f.machine) g["machine"] = machine_json(f, kinematics);
+  return {{"gcode", g}};
+}
+
+}  // namespace
+
+std::string machine_file_name(const std::string& kinematics) { return "print." + kinematics + ".gcode"; }
+
+void write_post(const std::filesystem::path& output, const PrinterFiles& f, const std::string& kinematics,
+                double filament_diameter, const h5::Provenance& provenance) {
+  const auto dir = output.parent_path();
+  nlohmann::json side = nlohmann::json::object();
+  const auto side_file = [&](const std::string& name, const std::string& text) {
+    write_text_atomically(dir / name, text);
+    side[name] = hex64(hash_text(text));
+  };
+  side_file(kGStarFile, f.gstar);
+  if (f.machine) side_file(machine_file_name(kinematics), f.machine->text);
+
+  std::vector<std::int64_t> order, patch, pass, count, line;
+  std::vector<double> delta, e, t;
+  for (const auto& p : f.passes) {
+    order.push_back(p.layer.order);
+    patch.push_back(p.layer.patch);
+    pass.push_back(p.layer.pass);
+    count.push_back(p.layer.pass_count);
+    delta.push_back(p.layer.delta);
+    line.push_back(static_cast<std::int64_t>(p.line));
+    e.push_back(p.e_start);
+    t.push_back(p.time_start_s);
+  }
+  h5::Writer w(output, "post");
+  w.write("passes/order", order, "print order position of each pass, as printed (Step 3)");
+  w.write("passes/patch", patch, "layer patch (index in slice.h5) of each pass");
+  w.write("passes/pass", pass, "j of the pass's j/n (Fig. 18)");
+  w.write("passes/pass_count", count, "n of the pass's j/n (Fig. 18)");
+  w.write("passes/delta", delta, "δ* of the pass's layer", "mm");
+  w.write("passes/gcode_line", line, "line of the pass's ;LAYER: line in print.gcode (1-based)");
+  w.write("passes/e_start", e, "accumulated filament E where the pass starts", "mm");
+  w.write("passes/time_start", t, "estimated time from the first move to the pass's start", "s");
+  w.attribute("", "report", report(f, kinematics, filament_diameter).dump());
+  w.attribute("", h5::kAttrSideFiles, side.dump());
+  w.commit(provenance);
+}
+
+}  // namespace isolayer::post

@@ -1,0 +1,22 @@
+#pragma once
+// The post stage's outputs: print.gcode and print.<kinematics>.gcode beside the artefact (each
+// written to a temporary name and renamed), then post.h5 (schemas/post.json) with the passes'
+// places in the G*-code, the report fragment and, in its `side_files` attribute, the names and
+// XXH3 hashes of the files written, so that the runner can tell whether they are still fresh.
+#include <filesystem>
+#include <string>
+
+#include "h5file.h"
+#include "printer_files.h"
+
+namespace isolayer::post {
+
+inline constexpr const char* kGStarFile = "print.gcode";
+
+// The machine file's name: print.<kinematics>.gcode.
+std::string machine_file_name(const std::string& kinematics);
+
+void write_post(const std::filesystem::path& output, const PrinterFiles& files, const std::string& kinematics,
+                double filament_diameter_mm, const h5::Provenance& provenance);
+
+}  // namespace isolayer::post

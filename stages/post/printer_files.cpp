@@ -1,0 +1,64 @@
+#include "printer_files.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+
+namespace isolayer::post {
+namespace {
+
+// The ;LAYER: lines of the text, 1-based.
+std::vector<std::size_t> layer_lines(std::string_view text) {
+  std::vector<std::size_t> lines;
+  std::size_t number = 0;
+  for (std::string_view line; next_line(text, line);)
+    if (++number, line.starts_with(";LAYER:")) lines.push_back(number);
+  return lines;
+}
+
+std::vector<PassRecord> pass_records(const std::vector<Move>& moves, const std::string& text, double travel_feed) {
+  const std::vector<double> t = elapsed_min(moves, travel_feed);
+  const std::vector<std::size_t> lines = layer_lines(text);
+  std::vector<PassRecord> passes;
+  for (std::size_t i = 0; i < moves.size(); ++i)
+    if (moves[i].kind == Move::Kind::Layer)
+      passes.push_back({moves[i].layer, lines.at(passes.size()), moves[i].e, 60 * t[i]});
+  return passes;
+}
+
+// The machine file must give back the G*-code's poses (DESIGN: the G*-code is the record).
+void check_replay(const ReplayReport& r) {
+  if (r.max_position_error > 1e-6 || r.max_axis_error > 1e-6)
+    throw std::runtime_error("machine G-code replay: tip off by " + fixed(r.max_position_error, 9) + " mm, axis by " +
+                             fixed(r.max_axis_error, 9) + " rad (more than 1e-6)");
+}
+
+}  // namespace
+
+PrinterFiles make_printer_files(const path::Toolpath& toolpath, const std::vector<TriangleMesh>& patch_meshes,
+                                const PostOptions& o, const std::vector<std::string>& header) {
+  PrinterFiles f;
+  MovePlan plan = plan_moves(toolpath, patch_meshes, o.travel);
+  f.moves = std::move(plan.moves);
+  f.travel = plan.stats;
+  GStarSetup setup = o.setup;
+  setup.header = header;
+  f.gstar = write_gstar(f.moves, setup);
+  f.gstar_lines = static_cast<std::size_t>(std::count(f.gstar.begin(), f.gstar.end(), '\n'));
+  f.passes = pass_records(f.moves, f.gstar, o.travel_feed);
+  f.print_moves = static_cast<std::size_t>(
+      std::count_if(f.moves.begin(), f.moves.end(), [](const Move& m) { return m.kind == Move::Kind::Print; }));
+  const std::vector<double> elapsed = elapsed_min(f.moves, o.travel_feed);
+  f.time_s = elapsed.empty() ? 0 : 60 * elapsed.back();
+  if (o.machine) {
+    const std::vector<Move> written = parse_gstar(f.gstar, o.machine->source);
+    f.machine = write_machine_gcode(written, *o.machine, setup);
+    if (o.replay) {
+      f.replay = replay_machine_gcode(f.machine->text, written, o.machine->machine);
+      check_replay(*f.replay);
+    }
+  }
+  return f;
+}
+
+}  // namespace isolayer::post

@@ -1,0 +1,41 @@
+#pragma once
+// What the post stage makes of a toolpath, in memory: the moves (travel.h), the G*-code text,
+// the machine G-code (machine_gcode.h) made from the G*-code as written (so that the two files
+// agree to the machine file's own decimals), and the forward-kinematics replay of it.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "machine_gcode.h"
+#include "post_params.h"
+#include "toolpath.h"
+#include "travel.h"
+
+namespace isolayer::post {
+
+struct PassRecord {
+  LayerMark layer;
+  std::size_t line = 0;   // of its ;LAYER: line in the G*-code, 1-based
+  double e_start = 0;     // mm of filament
+  double time_start_s = 0;
+};
+
+struct PrinterFiles {
+  std::string gstar;                 // print.gcode
+  std::size_t gstar_lines = 0;
+  std::vector<Move> moves;           // as planned (full precision)
+  std::vector<PassRecord> passes;
+  TravelStats travel;
+  std::size_t print_moves = 0;
+  double time_s = 0;                 // estimated from the G*-code's feeds
+  std::optional<MachineCode> machine;   // print.<kinematics>.gcode
+  std::optional<ReplayReport> replay;
+};
+
+// `header` lines go at the top of both files (the parameters in force). Throws InputError for
+// a pose outside the machine's limits; std::runtime_error when the replay is asked for and
+// misses 1e-6 mm or 1e-6 rad.
+PrinterFiles make_printer_files(const path::Toolpath& toolpath, const std::vector<TriangleMesh>& patch_meshes,
+                                const PostOptions& options, const std::vector<std::string>& header);
+
+}  // namespace isolayer::post

@@ -1,0 +1,50 @@
+#pragma once
+// From the path stage's strokes to the G*-code's moves (Section 3; process plan Step 3):
+// patches in strictly increasing print position, patches of one position in the order that
+// keeps travels short; E accumulated from each point's ΔE (Eq. 12); and between two strokes
+// a travel that retracts the filament, lifts along the nozzle axis, moves clear of the
+// printed part, comes down along the new axis and unretracts. Every transit is checked
+// against a distance grid of what has been printed (grown patch by patch) and lifted
+// higher where it would come closer than the clearance.
+#include <vector>
+
+#include "gstar_code.h"
+#include "mesh.h"
+#include "toolpath.h"
+
+namespace isolayer::post {
+
+struct TravelOptions {
+  double print_feed = 1200;    // tip speed while printing, mm/min
+  double retract_mm = 1.0;     // filament pulled back for a travel
+  double retract_feed = 2400;  // filament speed of retracting, mm/min
+  double lift_mm = 2.0;        // first lift along the nozzle axis
+  double max_lift_mm = 32.0;   // lifts double up to this; beyond, the travel goes over the top
+  double clearance_mm = 1.0;   // smallest distance a transit keeps from printed material
+  double voxel_mm = 1.0;       // of the travel-check grid (coarser than the slice stage's; distances stay exact)
+  double sample_mm = 0.5;      // spacing of the checked points along a transit; below 2 clearances, a
+                               // transit through a surface has a sample within half a spacing of it
+};
+
+struct TravelStats {
+  std::size_t strokes = 0, travels = 0;
+  std::size_t lifted_higher = 0;   // travels that needed more than lift_mm
+  std::size_t over_the_top = 0;    // travels routed above everything printed
+  std::size_t unresolved = 0;      // travels no route kept clear (reported, counted)
+  double max_lift_mm = 0;
+  double print_length_mm = 0, travel_length_mm = 0;
+  double filament_mm = 0;          // E at the end
+};
+
+struct MovePlan {
+  std::vector<Move> moves;
+  TravelStats stats;
+};
+
+// `patch_meshes[p]` is layer patch p of slice.h5 (the surface its passes print); the base
+// plane z = 0 counts as printed from the start. Throws InputError for a pass whose patch is
+// not in `patch_meshes` or a stroke whose arrays disagree in length.
+MovePlan plan_moves(const path::Toolpath& toolpath, const std::vector<TriangleMesh>& patch_meshes,
+                    const TravelOptions& options);
+
+}  // namespace isolayer::post

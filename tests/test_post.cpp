@@ -1,0 +1,565 @@
+// The post stage: G*-code (Section 3), travels checked against the printed part, tilting-
+// rotary table kinematics and machine G-code, and the runner's side-file check.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <random>
+
+#include "cli.h"
+#include "error.h"
+#include "gstar_code.h"
+#include "h5file.h"
+#include "kinematics.h"
+#include "machine_gcode.h"
+#include "post_io.h"
+#include "provenance.h"
+#include "printer_files.h"
+#include "report.h"
+#include "runner.h"
+#include "travel.h"
+
+using namespace isolayer;
+using namespace isolayer::post;
+using Vec3 = Eigen::Vector3d;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kDeg = kPi / 180;
+
+double angle_between(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
+
+Vec3 axis_at(double tilt, double azimuth) {
+  return {std::sin(tilt) * std::cos(azimuth), std::sin(tilt) * std::sin(azimuth), std::cos(tilt)};
+}
+
+MachineOptions machine(TableKind kind) {
+  MachineOptions m;
+  m.kind = kind;
+  m.tilt_center = {3, -7, -60};
+  m.rotary_center = {1.5, 2.5, 0};
+  m.tilt_min = -100 * kDeg;
+  m.tilt_max = 100 * kDeg;
+  return m;
+}
+
+// A stroke along `points` with the given axes, ΔE by Eq. 12 at thickness τ (s_d = 1, r_m = 0.875).
+path::Stroke stroke(const std::vector<Vec3>& points, const std::vector<Vec3>& axes, double tau = 0.5) {
+  path::Stroke s;
+  s.positions = points;
+  s.axes = axes;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    s.thickness.push_back(tau);
+    s.extrusion.push_back(i == 0 ? 0.0 : tau * (points[i] - points[i - 1]).norm() / (kPi * 0.875 * 0.875));
+  }
+  return s;
+}
+
+// Concentric circles of radius 1..rings at height z, one stroke each; the axis leans out by
+// `lean` per mm of radius (so that I J K are not all zero).
+path::Pass disk_pass(int rings, double z, double lean) {
+  path::Pass p;
+  p.delta = z;
+  for (int r = 1; r <= rings; ++r) {
+    std::vector<Vec3> pts, axes;
+    const int n = 12 * r;
+    for (int i = 0; i <= n; ++i) {
+      const double t = 2 * kPi * i / n;
+      pts.emplace_back(r * std::cos(t), r * std::sin(t), z);
+      axes.push_back(axis_at(lean * r, t));
+    }
+    p.strokes.push_back(stroke(pts, axes));
+  }
+  return p;
+}
+
+// A mesh of two triangles over [x0, x1] x [y0, y1] at height z.
+TriangleMesh rectangle(double x0, double x1, double y0, double y1, double z) {
+  TriangleMesh m;
+  m.V.resize(4, 3);
+  m.V << x0, y0, z, x1, y0, z, x1, y1, z, x0, y1, z;
+  m.F.resize(2, 3);
+  m.F << 0, 1, 2, 0, 2, 3;
+  return m;
+}
+
+std::vector<Move> poses_only(const std::vector<Move>& moves) {
+  std::vector<Move> out;
+  for (const auto& m : moves)
+    if (m.kind == Move::Kind::Print || m.kind == Move::Kind::Travel) out.push_back(m);
+  return out;
+}
+
+}  // namespace
+
+// ---- kinematics ----
+
+TEST(Kinematics, InverseThenForwardGivesThePoseBackOnRandomPoses) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (TableKind kind : {TableKind::BC, TableKind::AC})
+    for (int direction : {1, -1}) {
+      MachineOptions m = machine(kind);
+      m.tilt_direction = direction;
+      m.rotary_direction = -direction;
+      std::optional<JointPose> previous;
+      for (int i = 0; i < 500; ++i) {
+        const ToolPose pose{Vec3(200 * u(rng) - 100, 200 * u(rng) - 100, 100 * u(rng)),
+                            axis_at((2 + 88 * u(rng)) * kDeg, 2 * kPi * u(rng))};
+        const InverseResult r = inverse_kinematics(pose, previous, m);
+        ASSERT_TRUE(r.joints) << r.problem;
+        EXPECT_FALSE(r.singular);
+        EXPECT_GE(r.joints->tilt, m.tilt_min);
+        EXPECT_LE(r.joints->tilt, m.tilt_max);
+        const ToolPose back = forward_kinematics(*r.joints, m);
+        EXPECT_LT((back.tip - pose.tip).norm(), 1e-9);
+        EXPECT_LT(angle_between(back.axis, pose.axis), 1e-12);
+        previous = r.joints;
+      }
+    }
+}
+
+TEST(Kinematics, OfTheTwoSolutionsTheNearerOneIsTaken) {
+  const MachineOptions m = machine(TableKind::BC);
+  const ToolPose pose{Vec3(10, 0, 5), axis_at(30 * kDeg, 0.3)};
+  // The B-C solutions are (B, C) = (-30°, -0.3) and (30°, π - 0.3).
+  JointPose near_negative;
+  near_negative.tilt = -25 * kDeg;
+  near_negative.rotary = -0.2;
+  JointPose near_positive;
+  near_positive.tilt = 25 * kDeg;
+  near_positive.rotary = kPi - 0.2;
+  const auto a = inverse_kinematics(pose, near_negative, m), b = inverse_kinematics(pose, near_positive, m);
+  ASSERT_TRUE(a.joints && b.joints);
+  EXPECT_NEAR(a.joints->tilt, -30 * kDeg, 1e-12);
+  EXPECT_NEAR(b.joints->tilt, 30 * kDeg, 1e-12);
+  // Half a turn of the table apart, both giving the same pose.
+  EXPECT_NEAR(a.joints->rotary, -0.3, 1e-12);
+  EXPECT_NEAR(b.joints->rotary, kPi - 0.3, 1e-12);
+  EXPECT_LT((forward_kinematics(*a.joints, m).tip - forward_kinematics(*b.joints, m).tip).norm(), 1e-9);
+}
+
+TEST(Kinematics, NearVerticalTheRotaryAxisIsHeld) {
+  for (TableKind kind : {TableKind::BC, TableKind::AC}) {
+    const MachineOptions m = machine(kind);
+    JointPose previous;
+    previous.rotary = 1.234;
+    previous.tilt = 0.01;
+    for (double tilt_deg : {0.0, 0.2, 0.5, 0.99})
+      for (double azimuth : {0.0, 1.0, 2.5, 4.0}) {
+        const ToolPose pose{Vec3(20, -10, 3), axis_at(tilt_deg * kDeg, azimuth)};
+        const InverseResult r = inverse_kinematics(pose, previous, m);
+        ASSERT_TRUE(r.joints);
+        EXPECT_TRUE(r.singular);
+        EXPECT_EQ(r.joints->rotary, previous.rotary) << "held";
+        const ToolPose back = forward_kinematics(*r.joints, m);
+        EXPECT_LT((back.tip - pose.tip).norm(), 1e-9) << "the tip stays exact";
+        EXPECT_LE(angle_between(back.axis, pose.axis), tilt_deg * kDeg + 1e-12) << "the axis within its tilt";
+      }
+    // Just outside the zone the axis is exact again.
+    const InverseResult r = inverse_kinematics({Vec3(1, 2, 3), axis_at(1.01 * kDeg, 2.0)}, previous, m);
+    ASSERT_TRUE(r.joints);
+    EXPECT_FALSE(r.singular);
+    EXPECT_LT(angle_between(forward_kinematics(*r.joints, m).axis, axis_at(1.01 * kDeg, 2.0)), 1e-12);
+  }
+}
+
+TEST(Kinematics, RotaryAxisStaysContinuousOverFullTurns) {
+  for (TableKind kind : {TableKind::BC, TableKind::AC}) {
+    const MachineOptions m = machine(kind);
+    std::optional<JointPose> previous;
+    double first = 0, last = 0;
+    for (int i = 0; i <= 720; ++i) {  // two full turns of the axis about Z, 1° apart
+      const InverseResult r = inverse_kinematics({Vec3(5, 5, 5), axis_at(40 * kDeg, i * kDeg)}, previous, m);
+      ASSERT_TRUE(r.joints);
+      if (previous) {
+        EXPECT_NEAR(r.joints->rotary - previous->rotary, -kDeg, 1e-9) << "step " << i;
+        EXPECT_NEAR(r.joints->tilt, previous->tilt, 1e-9) << "the tilt keeps its sign";
+      } else {
+        first = r.joints->rotary;
+      }
+      last = r.joints->rotary;
+      previous = r.joints;
+    }
+    EXPECT_NEAR(first - last, 4 * kPi, 1e-9) << "two turns unwrapped, no jump of 360°";
+  }
+}
+
+TEST(Kinematics, RotaryLimitsPickTheTurnInsideThem) {
+  MachineOptions m = machine(TableKind::BC);
+  m.rotary_min = -kPi;
+  m.rotary_max = kPi;
+  std::optional<JointPose> previous;
+  for (int i = 0; i <= 400; i += 5) {
+    const InverseResult r = inverse_kinematics({Vec3(5, 5, 5), axis_at(40 * kDeg, i * kDeg)}, previous, m);
+    ASSERT_TRUE(r.joints);
+    EXPECT_GE(r.joints->rotary, -kPi);
+    EXPECT_LE(r.joints->rotary, kPi);
+    previous = r.joints;
+  }
+}
+
+// ---- G*-code ----
+
+TEST(GStar, RotationVectorTakesZOntoTheAxis) {
+  EXPECT_EQ(rotation_vector(Vec3::UnitZ()), Vec3::Zero());
+  EXPECT_TRUE(rotation_vector(Vec3::UnitX()).isApprox(Vec3(0, kPi / 2, 0)));
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n;
+  for (int i = 0; i < 200; ++i) {
+    const Vec3 a = Vec3(n(rng), n(rng), n(rng)).normalized();
+    EXPECT_LT(angle_between(axis_of_rotation_vector(rotation_vector(a)), a), 1e-12);
+  }
+  EXPECT_LT(angle_between(axis_of_rotation_vector(rotation_vector(-Vec3::UnitZ())), -Vec3::UnitZ()), 1e-12);
+}
+
+TEST(GStar, OneLayerDiskParsedBackEqualsTheToolpath) {
+  path::Toolpath tp;
+  tp.passes.push_back(disk_pass(8, 0.5, 2 * kDeg));
+  tp.passes[0].patch = 0;
+  const TravelOptions o;
+  const MovePlan plan = plan_moves(tp, {rectangle(-9, 9, -9, 9, 0.5)}, o);
+  GStarSetup setup;
+  setup.header = {"process.nozzle_mm = 1"};
+  const std::string text = write_gstar(plan.moves, setup);
+  EXPECT_EQ(text, write_gstar(plan.moves, setup)) << "deterministic";
+  EXPECT_TRUE(text.starts_with("; isolayer G*-code 1\n; units: mm; rotation vector in radians; E absolute filament length in mm\nM82\n"));
+  EXPECT_NE(text.find("; process.nozzle_mm = 1\n"), std::string::npos);
+  EXPECT_NE(text.find("\n;LAYER:0 DELTA:0.5000 PATCH:0 PASS:1/1\n"), std::string::npos);
+  EXPECT_NE(text.find("M109 S210"), std::string::npos);
+
+  const std::vector<Move> moves = parse_gstar(text, "print.gcode");
+  ASSERT_EQ(moves.size(), plan.moves.size());
+  // The print moves, stroke by stroke, are the toolpath's points after the first, with E
+  // growing by the points' ΔE (retractions in between give back what they take).
+  std::size_t k = 0;
+  double e = 0;
+  int layers = 0;
+  for (const auto& s : tp.passes[0].strokes) {
+    while (moves[k].kind != Move::Kind::Print) {
+      layers += moves[k].kind == Move::Kind::Layer;
+      if (moves[k].kind == Move::Kind::Travel && moves[k + 1].kind == Move::Kind::Retract) {
+        // The travel's last pose is the stroke's first point.
+        EXPECT_LT((moves[k].tip - s.positions[0]).norm(), 1e-4);
+      }
+      ++k;
+    }
+    for (std::size_t i = 1; i < s.size(); ++i, ++k) {
+      ASSERT_EQ(moves[k].kind, Move::Kind::Print);
+      EXPECT_LT((moves[k].tip - s.positions[i]).cwiseAbs().maxCoeff(), 0.5e-4 + 1e-12);
+      EXPECT_LT(angle_between(moves[k].axis, s.axes[i]), 2e-6);
+      e += s.extrusion[i];
+      EXPECT_NEAR(moves[k].e, e, 0.5e-5 + 1e-9);
+      EXPECT_EQ(moves[k].feed, o.print_feed);
+    }
+  }
+  EXPECT_EQ(layers, 1);
+  EXPECT_NEAR(plan.stats.filament_mm, e, 1e-9);
+}
+
+TEST(GStar, BadLinesNameTheFileAndLine) {
+  try {
+    parse_gstar(";LAYER:0 DELTA:0.5 PATCH:0 PASS:1/1\nG1 X1 Y2 Zx I0 J0 K0 E1 F100\n", "bad.gcode");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.gcode:2"), std::string::npos) << e.what();
+  }
+}
+
+// ---- travels ----
+
+TEST(Travel, StrokesAreJoinedByRetractLiftAcrossDownUnretract) {
+  path::Toolpath tp;
+  path::Pass p;
+  p.strokes = {stroke({Vec3(0, 0, 0.5), Vec3(5, 0, 0.5)}, {Vec3::UnitZ(), Vec3::UnitZ()}),
+               stroke({Vec3(5, 3, 0.5), Vec3(0, 3, 0.5)}, {Vec3::UnitZ(), Vec3::UnitZ()})};
+  tp.passes = {p};
+  TravelOptions o;
+  const MovePlan plan = plan_moves(tp, {rectangle(-1, 6, -1, 4, 0.5)}, o);
+  using K = Move::Kind;
+  std::vector<K> kinds;
+  for (const auto& m : plan.moves) kinds.push_back(m.kind);
+  const std::vector<K> expected = {K::Layer, K::Retract, K::Travel, K::Travel, K::Retract, K::Print,
+                                   K::Retract, K::Travel, K::Travel, K::Travel, K::Retract, K::Print, K::Travel};
+  EXPECT_EQ(kinds, expected);
+  const auto& m = plan.moves;
+  EXPECT_NEAR(m[6].e, m[5].e - o.retract_mm, 1e-12);
+  EXPECT_TRUE(m[7].tip.isApprox(Vec3(5, 0, 0.5 + o.lift_mm)));  // lift along the axis
+  EXPECT_TRUE(m[8].tip.isApprox(Vec3(5, 3, 0.5 + o.lift_mm)));  // across
+  EXPECT_TRUE(m[9].tip.isApprox(Vec3(5, 3, 0.5)));              // down
+  EXPECT_NEAR(m[10].e, m[5].e, 1e-12);
+  EXPECT_EQ(plan.stats.lifted_higher, 0u);
+}
+
+TEST(Travel, ATravelThatWouldCrossThePartIsLifted) {
+  // A ridge 6 mm high printed first (print position 0); then two strokes on either side of it
+  // at position 1. A travel 2 mm up would cut through the ridge.
+  TriangleMesh ridge;
+  ridge.V.resize(6, 3);
+  ridge.V << -3, -20, 0, 0, -20, 6, 3, -20, 0, -3, 20, 0, 0, 20, 6, 3, 20, 0;
+  ridge.F.resize(4, 3);
+  ridge.F << 0, 1, 4, 0, 4, 3, 1, 2, 5, 1, 5, 4;
+  path::Toolpath tp;
+  path::Pass top;
+  top.order = 0;
+  top.patch = 0;
+  top.strokes = {stroke({Vec3(0, -10, 6), Vec3(0, 10, 6)}, {Vec3::UnitZ(), Vec3::UnitZ()})};
+  path::Pass sides;
+  sides.order = 1;
+  sides.patch = 1;
+  sides.strokes = {stroke({Vec3(-10, 0, 0.5), Vec3(-10, 5, 0.5)}, {Vec3::UnitZ(), Vec3::UnitZ()}),
+                   stroke({Vec3(10, 5, 0.5), Vec3(10, 0, 0.5)}, {Vec3::UnitZ(), Vec3::UnitZ()})};
+  tp.passes = {top, sides};
+  TriangleMesh flanks = rectangle(-15, -4, -20, 20, 0.5);
+  const TravelOptions o;
+  const MovePlan plan = plan_moves(tp, {ridge, flanks}, o);
+  EXPECT_GE(plan.stats.lifted_higher + plan.stats.over_the_top, 1u);
+  EXPECT_EQ(plan.stats.unresolved, 0u);
+  // Brute force: every point of every transit (between the lift and the descent) keeps the
+  // clearance from the ridge.
+  const auto distance_to_ridge = [&](const Vec3& q) {
+    double best = 1e9;
+    for (int f = 0; f < ridge.F.rows(); ++f) {
+      const Vec3 a = ridge.V.row(ridge.F(f, 0)), b = ridge.V.row(ridge.F(f, 1)), c = ridge.V.row(ridge.F(f, 2));
+      const Vec3 n = (b - a).cross(c - a).normalized();
+      const Vec3 p = q - n * n.dot(q - a);  // the ridge's faces are planar rectangles: clamp in the plane
+      const Vec3 e1 = (b - a), e2 = (c - a);
+      Eigen::Matrix<double, 3, 2> E;
+      E << e1, e2;
+      Eigen::Vector2d st = (E.transpose() * E).ldlt().solve(E.transpose() * (p - a));
+      st = st.cwiseMax(0);
+      if (st.sum() > 1) st /= st.sum();
+      best = std::min(best, (a + E * st - q).norm());
+    }
+    return best;
+  };
+  const auto& m = plan.moves;
+  bool crossed = false;
+  for (std::size_t i = 1; i < m.size(); ++i) {
+    if (m[i].kind != Move::Kind::Travel || m[i - 1].kind != Move::Kind::Travel) continue;
+    if (m[i].tip.x() * m[i - 1].tip.x() >= 0) continue;  // only what crosses x = 0
+    crossed = true;
+    for (int s = 0; s <= 200; ++s) {
+      const Vec3 q = m[i - 1].tip + (m[i].tip - m[i - 1].tip) * (s / 200.0);
+      EXPECT_GE(distance_to_ridge(q), 0.95 * o.clearance_mm) << "at " << q.transpose();
+    }
+  }
+  EXPECT_TRUE(crossed);
+}
+
+TEST(Travel, PatchesOfOnePrintPositionGoNearestFirst) {
+  path::Toolpath tp;
+  for (int patch : {0, 1, 2}) {
+    path::Pass p;
+    p.order = 0;
+    p.patch = patch;
+    const double x = patch == 0 ? 0 : patch == 1 ? 50 : 10;  // 0, then 10 (patch 2), then 50
+    p.strokes = {stroke({Vec3(x, 0, 0.5), Vec3(x + 2, 0, 0.5)}, {Vec3::UnitZ(), Vec3::UnitZ()})};
+    tp.passes.push_back(p);
+  }
+  const TriangleMesh none;
+  const MovePlan plan = plan_moves(tp, {none, none, none}, TravelOptions{});
+  std::vector<int> order;
+  for (const auto& m : plan.moves)
+    if (m.kind == Move::Kind::Layer) order.push_back(m.layer.patch);
+  EXPECT_EQ(order, (std::vector<int>{0, 2, 1}));
+}
+
+// ---- machine G-code ----
+
+namespace {
+
+std::vector<Move> one_move(const Vec3& from, const Vec3& from_axis, const Vec3& to, const Vec3& to_axis, double feed) {
+  Move layer;
+  layer.kind = Move::Kind::Layer;
+  Move a;
+  a.kind = Move::Kind::Travel;
+  a.tip = from;
+  a.axis = from_axis;
+  Move b;
+  b.kind = Move::Kind::Print;
+  b.tip = to;
+  b.axis = to_axis;
+  b.e = 1;
+  b.feed = feed;
+  return {layer, a, b};
+}
+
+// The F word of the last G1 line.
+double last_feed(const std::string& text) {
+  const auto at = text.rfind(" G1 X");
+  const auto f = text.find(" F", at);
+  return std::stod(text.substr(f + 2, text.find('\n', f) - f - 2));
+}
+
+}  // namespace
+
+TEST(MachineCode, InverseTimeFeedOfAKnownMove) {
+  // 10 mm at 600 mm/min take one second: G93's F is 1 / (1/60 min) = 60.
+  MachineCodeOptions o;
+  o.machine = machine(TableKind::BC);
+  o.inverse_time = true;
+  const auto moves = one_move(Vec3(0, 0, 1), Vec3::UnitZ(), Vec3(10, 0, 1), Vec3::UnitZ(), 600);
+  const MachineCode code = write_machine_gcode(moves, o, GStarSetup{});
+  EXPECT_NE(code.text.find("\nG93\n"), std::string::npos);
+  EXPECT_NEAR(last_feed(code.text), 60.0, 1e-9);
+  EXPECT_NEAR(code.time_min, 1.0 / 60, 1e-12);
+  // Plain F on the same move with the table still: the tip speed itself.
+  o.inverse_time = false;
+  EXPECT_NEAR(last_feed(write_machine_gcode(moves, o, GStarSetup{}).text), 600.0, 1e-9);
+}
+
+TEST(MachineCode, PlainFeedIsCompensatedForTheTableMotion) {
+  // The tip moves 10 mm while the table tilts by 20°: the machine's linear axes travel farther
+  // than 10 mm (the part swings about the tilt axis 60 mm below), and F must make that take as long as 10 mm at 600 mm/min.
+  MachineCodeOptions o;
+  o.machine = machine(TableKind::BC);
+  o.tolerance = 1e3;  // one line, so the F is that of the whole move
+  const auto moves = one_move(Vec3(0, 0, 1), Vec3::UnitZ(), Vec3(10, 0, 1), axis_at(20 * kDeg, 0), 600);
+  const MachineCode code = write_machine_gcode(moves, o, GStarSetup{});
+  const auto a = inverse_kinematics({moves[1].tip, moves[1].axis}, std::nullopt, o.machine);
+  const auto b = inverse_kinematics({moves[2].tip, moves[2].axis}, a.joints, o.machine);
+  const double machine_length = (b.joints->linear - a.joints->linear).norm();
+  EXPECT_GT(machine_length, 11.0);
+  EXPECT_NEAR(last_feed(code.text), machine_length / (10.0 / 600), 1e-3);
+}
+
+TEST(MachineCode, MovesAreSubdividedToKeepTheTipOnTheSegment) {
+  MachineCodeOptions o;
+  o.machine = machine(TableKind::AC);
+  const auto moves = one_move(Vec3(30, 20, 1), axis_at(5 * kDeg, 0.5), Vec3(40, 20, 1), axis_at(45 * kDeg, 2.0), 600);
+  const MachineCode code = write_machine_gcode(moves, o, GStarSetup{});
+  EXPECT_GT(code.added_by_subdivision, 3u);
+  EXPECT_LE(code.max_deviation_mm, o.tolerance);
+  const ReplayReport r = replay_machine_gcode(code.text, moves, o.machine);
+  EXPECT_EQ(r.matched, 2u);
+  EXPECT_LT(r.max_position_error, 1e-6);
+  EXPECT_LT(r.max_axis_error, 1e-6);
+  EXPECT_LE(r.max_deviation, o.tolerance * 1.05);  // sampled densely by the subdivision, checked here at the lines
+}
+
+TEST(MachineCode, APoseBeyondALimitStopsWithTheLayerAndMove) {
+  MachineCodeOptions o;
+  o.machine = machine(TableKind::BC);
+  o.machine.tilt_min = -30 * kDeg;
+  o.machine.tilt_max = 30 * kDeg;
+  o.source = "print.gcode";
+  auto moves = one_move(Vec3(0, 0, 1), Vec3::UnitZ(), Vec3(10, 0, 1), axis_at(50 * kDeg, 1), 600);
+  moves[0].layer.order = 7;
+  try {
+    write_machine_gcode(moves, o, GStarSetup{});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("print.gcode: layer 7"), std::string::npos) << what;
+    EXPECT_NE(what.find("move 2 at X10.000 Y0.000 Z1.000"), std::string::npos) << what;
+    EXPECT_NE(what.find("B = "), std::string::npos) << what;
+    EXPECT_NE(what.find("outside its limits [-30.000, 30.000]"), std::string::npos) << what;
+  }
+}
+
+TEST(MachineCode, ReplayOfAWholeDomeReproducesTheGStarCode) {
+  // A dome-like layer whose axes lean up to 60°, through both tables, G94 and G93.
+  path::Toolpath tp;
+  path::Pass p = disk_pass(12, 0.5, 5 * kDeg);
+  p.patch = 0;
+  tp.passes = {p};
+  const MovePlan plan = plan_moves(tp, {rectangle(-13, 13, -13, 13, 0.5)}, TravelOptions{});
+  const std::vector<Move> written = parse_gstar(write_gstar(plan.moves, GStarSetup{}), "print.gcode");
+  for (TableKind kind : {TableKind::BC, TableKind::AC})
+    for (bool g93 : {false, true}) {
+      MachineCodeOptions o;
+      o.machine = machine(kind);
+      o.inverse_time = g93;
+      const MachineCode code = write_machine_gcode(written, o, GStarSetup{});
+      const ReplayReport r = replay_machine_gcode(code.text, written, o.machine);
+      EXPECT_EQ(r.matched, poses_only(written).size());
+      EXPECT_LT(r.max_position_error, 1e-6);
+      EXPECT_LT(r.max_axis_error, 1e-6);
+      EXPECT_LE(r.max_axis_error_singular, o.machine.singular_angle);
+      EXPECT_LE(r.max_deviation, 1.05 * o.tolerance);
+    }
+}
+
+// ---- the stage's files and the runner's side-file check ----
+
+TEST(PostFiles, SideFilesThatChangeMakeTheArtefactStale) {
+  path::Toolpath tp;
+  path::Pass p = disk_pass(3, 0.5, 3 * kDeg);
+  tp.passes = {p};
+  PostOptions o;
+  o.kinematics = "bc";
+  o.machine = MachineCodeOptions{};
+  const PrinterFiles files = make_printer_files(tp, {rectangle(-4, 4, -4, 4, 0.5)}, o, {"test"});
+  ASSERT_TRUE(files.replay);
+  const auto dir = test::temp_dir("post_side_files");
+  h5::Provenance prov;
+  prov.stage = "post";
+  prov.params_hash = "p";
+  prov.build = "b";
+  prov.inputs_hash = inputs_hash({});
+  write_post(dir / "post.h5", files, "bc", 1.75, prov);
+  EXPECT_EQ(test::read_text(dir / "print.gcode"), files.gstar);
+  EXPECT_EQ(test::read_text(dir / "print.bc.gcode"), files.machine->text);
+  h5::Reader r(dir / "post.h5");
+  r.validate("post");
+  const auto report = nlohmann::json::parse(*r.string_attribute("", "report"));
+  EXPECT_EQ(report["gcode"]["lines"].get<std::size_t>(), files.gstar_lines);
+  EXPECT_GT(report["gcode"]["extruded_volume_mm3"].get<double>(), 0);
+  EXPECT_GT(report["gcode"]["estimated_time_s"].get<double>(), 0);
+
+  const auto stale = [&] { return run::stale_reason(dir / "post.h5", "post", "p", "b", {}); };
+  EXPECT_EQ(stale(), std::nullopt);
+  test::write_text(dir / "print.bc.gcode", files.machine->text + "; edited\n");
+  EXPECT_EQ(stale(), std::optional<std::string>("side file print.bc.gcode changed"));
+  test::write_text(dir / "print.bc.gcode", files.machine->text);
+  EXPECT_EQ(stale(), std::nullopt);
+  std::filesystem::remove(dir / "print.gcode");
+  EXPECT_EQ(stale(), std::optional<std::string>("side file print.gcode is missing"));
+}
+
+TEST(GStar, EveryPatchAndPassOpensWithALayerLine) {
+  // One patch in two sub-layer passes (Fig. 18), then a patch of the next level.
+  path::Toolpath tp;
+  for (int j : {1, 2}) {
+    path::Pass p = disk_pass(2, 0.4 * j, 0);
+    p.order = 0;
+    p.patch = 0;
+    p.pass = j;
+    p.pass_count = 2;
+    tp.passes.push_back(p);
+  }
+  path::Pass next = disk_pass(2, 1.2, 0);
+  next.order = 1;
+  next.patch = 1;
+  next.delta = 1.25;
+  tp.passes.push_back(next);
+  const MovePlan plan = plan_moves(tp, {rectangle(-3, 3, -3, 3, 0.8), rectangle(-3, 3, -3, 3, 1.2)}, TravelOptions{});
+  const std::string text = write_gstar(plan.moves, GStarSetup{});
+  std::vector<std::string> layers;
+  std::string_view rest = text;
+  for (std::string_view line; next_line(rest, line);)
+    if (line.starts_with(";LAYER:")) layers.emplace_back(line);
+  EXPECT_EQ(layers, (std::vector<std::string>{";LAYER:0 DELTA:0.4000 PATCH:0 PASS:1/2", ";LAYER:0 DELTA:0.8000 PATCH:0 PASS:2/2",
+                                              ";LAYER:1 DELTA:1.2500 PATCH:1 PASS:1/1"}));
+  // The fan starts with print position 1.
+  EXPECT_GT(text.find("M106 S255"), text.find(";LAYER:1 "));
+}
+
+TEST(RunSummary, TellsLayersHtPathFilamentAndTime) {
+  const auto report = nlohmann::json::parse(R"({
+    "layers": {"count": 75, "thickness_mm": {"min": 0.3, "median": 0.5, "max": 1.2}},
+    "ht": {"threshold": 1.5, "curved": {"fraction_above": 0.0043, "p99": 1.43}, "planar": {"fraction_above": 0.042, "p99": 2.01}},
+    "path": {"length_mm": 128518.7, "points": 437517, "passes": 169},
+    "gcode": {"file": "print.gcode", "filament_mm": 39904.9, "extruded_volume_mm3": 95982.7, "estimated_time_s": 6660}})");
+  const auto lines = run::summary_lines(report);
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0], "layers: 75, thickness 0.30 / 0.50 / 1.20 mm (min / median / max)");
+  EXPECT_EQ(lines[1], "HT > 1.50: curved 0.43 % of boundary points (p99 1.43), planar 4.20 % (p99 2.01)");
+  EXPECT_EQ(lines[2], "path: 128519 mm, 437517 points, 169 passes");
+  EXPECT_EQ(lines[3], "filament: 39.90 m (96.0 cm³); estimated print time 1 h 51 min; print.gcode");
+  EXPECT_TRUE(run::summary_lines(nlohmann::json::object()).empty());
+}

@@ -1,0 +1,164 @@
+// The HTML toolpath viewer: the page carries its G*-code intact, and headless Chromium
+// (Debian's chromium package; the tests fail without it) draws it: a screenshot of the canvas
+// is not blank, and the figures the page parsed are those of the G*-code it was given.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "cli.h"
+#include "external.h"
+#include "viewer.h"
+
+using namespace isolayer;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kFilament = 1.75, kStepOver = 1.0;
+constexpr int kLayers = 6, kPointsPerCircle = 48;
+
+double layer_thickness(int k) { return 0.3 + 0.1 * k; }
+
+// Concentric circles, one per layer, in the DESIGN.md G*-code contract: E accumulated by
+// Eq. 12 at a thickness known per layer, the nozzle tilted a little more each layer.
+std::string circles_gcode(const std::string& extra_comment = "") {
+  std::string g = "; isolayer G*-code 1\n; units: mm; rotation vector in radians; E absolute filament length in mm\nM82\n";
+  g += "; process.filament_diameter_mm = 1.75\n; process.step_over_mm = 1\n" + extra_comment + "G92 E0\n";
+  const double r_m = kFilament / 2;
+  double e = 0;
+  char line[160];
+  for (int k = 0; k < kLayers; ++k) {
+    const double z = 0.5 * (k + 1), radius = 10 - k, tilt = 0.05 * k;
+    // Travel: lift, move over the start, come down onto it.
+    std::snprintf(line, sizeof line, ";LAYER:%d DELTA:%.3f PATCH:%d PASS:1/1\nG0 Z%.4f\nG0 X%.4f Y0 I0 J%.4f K0\nG0 Z%.4f\n", k, z, k,
+                  z + 2, radius, tilt, z);
+    g += line;
+    double px = radius, py = 0;
+    for (int i = 1; i <= kPointsPerCircle; ++i) {
+      const double a = 2 * kPi * i / kPointsPerCircle, x = radius * std::cos(a), y = radius * std::sin(a);
+      e += kStepOver * layer_thickness(k) * std::hypot(x - px, y - py) / (kPi * r_m * r_m);  // Eq. 12
+      std::snprintf(line, sizeof line, "G1 X%.4f Y%.4f Z%.4f E%.5f F1200\n", x, y, z, e);
+      g += line;
+      px = x, py = y;
+    }
+  }
+  return g + "M84\n";
+}
+
+std::vector<std::string> chromium(const std::filesystem::path& profile) {
+  // Software WebGL (SwiftShader): the test machines have no GPU.
+  return {"/usr/bin/chromium", "--headless", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader",
+          "--enable-unsafe-swiftshader", "--user-data-dir=" + profile.string(), "--window-size=800,600"};
+}
+
+test::Image screenshot(const std::filesystem::path& page, const std::string& hash) {
+  const auto dir = test::temp_dir("chromium");
+  auto argv = chromium(dir / "profile");
+  argv.insert(argv.end(), {"--screenshot=" + (dir / "shot.png").string(), "file://" + page.string() + "#" + hash});
+  const auto r = test::run_external(argv);
+  EXPECT_EQ(r.status, 0) << r.err;
+  return test::read_png(dir / "shot.png");
+}
+
+// The data-* attributes of the page's #info element once its script has run.
+std::map<std::string, std::string> page_figures(const std::filesystem::path& page) {
+  const auto dir = test::temp_dir("chromium");
+  auto argv = chromium(dir / "profile");
+  argv.insert(argv.end(), {"--virtual-time-budget=3000", "--dump-dom", "file://" + page.string()});
+  const auto r = test::run_external(argv);
+  EXPECT_EQ(r.status, 0) << r.err;
+  std::smatch info;
+  std::map<std::string, std::string> figures;
+  if (!std::regex_search(r.out, info, std::regex(R"re(<div id="info"([^>]*)>)re"))) {
+    ADD_FAILURE() << "no #info element in the page's DOM:\n" << r.out.substr(0, 2000);
+    return figures;
+  }
+  const std::string attrs = info[1];
+  static const std::regex attr(R"re(data-([a-z-]+)="([^"]*)")re");
+  for (auto it = std::sregex_iterator(attrs.begin(), attrs.end(), attr); it != std::sregex_iterator(); ++it)
+    figures[(*it)[1]] = (*it)[2];
+  return figures;
+}
+
+std::filesystem::path page_for(const std::string& gcode) {
+  const auto page = test::temp_dir("viewer") / "print.html";
+  write_viewer(gcode, page);
+  return page;
+}
+
+}  // namespace
+
+TEST(ViewerPage, CarriesTheGcodeIntactAndCannotBeBrokenOutOf) {
+  const std::string hostile = "; a comment with </script><script>document.title='x'</script> in it & \"quotes\"\n";
+  const std::string gcode = circles_gcode(hostile);
+  const std::string html = viewer_html(gcode);
+  const auto count = [](const std::string& s, const std::string& what) {
+    std::size_t n = 0;
+    for (auto at = s.find(what); at != std::string::npos; at = s.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count(html, "</script"), count(std::string(viewer_template()), "</script"));
+  const std::string head = "window.ISOLAYER_GCODE = ";
+  const auto from = html.find(head);
+  ASSERT_NE(from, std::string::npos);
+  const auto to = html.find(";</script>", from);
+  ASSERT_NE(to, std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(html.substr(from + head.size(), to - from - head.size())).get<std::string>(), gcode);
+  EXPECT_EQ(html.find("https://"), std::string::npos) << "the page must need no network";
+}
+
+TEST(ViewerPage, ChromiumDrawsTheStrokesOnTheCanvas) {
+  const test::Image shot = screenshot(page_for(circles_gcode()), "panel=0");
+  ASSERT_EQ(shot.width, 800);
+  ASSERT_EQ(shot.height, 600);
+  const test::PixelStats s = test::pixel_stats(shot);
+  EXPECT_GT(s.non_white, 0.01) << "the canvas is (nearly) blank";
+  EXPECT_GT(s.variance, 50.0);
+  EXPECT_GT(s.distinct_colours, 30u) << "layers should show in several colours";
+  // The drawing is centred: the strokes reach every quadrant of the canvas.
+  for (int qx = 0; qx < 2; ++qx)
+    for (int qy = 0; qy < 2; ++qy)
+      EXPECT_GT(test::pixel_stats(shot, 400 * qx, 300 * qy, 400 * (qx + 1), 300 * (qy + 1)).non_white, 0.002)
+          << "quadrant " << qx << "," << qy;
+}
+
+TEST(ViewerPage, AnEmptyGcodeGivesABlankCanvas) {
+  // The control for the test above: the same check sees nothing when nothing is printed.
+  const test::PixelStats s = test::pixel_stats(screenshot(page_for("; isolayer G*-code 1\nM82\n"), "panel=0"));
+  EXPECT_LT(s.non_white, 0.001);
+}
+
+TEST(ViewerPage, ShowsWhatTheGcodeHolds) {
+  const auto f = page_figures(page_for(circles_gcode()));
+  ASSERT_EQ(f.count("ready"), 1u) << "the page's script did not finish";
+  EXPECT_EQ(f.at("layers"), std::to_string(kLayers));
+  EXPECT_EQ(f.at("prints"), std::to_string(kLayers * kPointsPerCircle));
+  EXPECT_EQ(f.at("travels"), std::to_string(3 * kLayers));  // lift, over, down
+  EXPECT_EQ(f.at("axes"), std::to_string(kLayers * kPointsPerCircle));
+  // Eq. 12 solved for τ recovers the thickness the G*-code was written with (to its 5 decimals).
+  EXPECT_NEAR(std::stod(f.at("thickness-min")), layer_thickness(0), 2e-3);
+  EXPECT_NEAR(std::stod(f.at("thickness-max")), layer_thickness(kLayers - 1), 2e-3);
+}
+
+TEST(ViewCommand, WritesThePageForAGcodeFile) {
+  const auto dir = test::temp_dir("view");
+  test::write_text(dir / "print.gcode", circles_gcode());
+  const auto r = test::run_program("isolayer", {"view", (dir / "print.gcode").string(), "-o", (dir / "p.html").string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(test::read_text(dir / "p.html"), viewer_html(circles_gcode()));
+  const auto d = test::run_program("isolayer", {"view", (dir / "print.gcode").string()});
+  ASSERT_EQ(d.status, 0) << d.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "print.html"));
+}
+
+TEST(ViewCommand, AMissingGcodeIsBadInput) {
+  const auto dir = test::temp_dir("view");
+  const auto r = test::run_program("isolayer", {"view", (dir / "none.gcode").string(), "-o", (dir / "p.html").string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("none.gcode: no such file"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_TRUE(test::files_in(dir).empty());
+}

@@ -1,0 +1,178 @@
+// The toolpath viewer: strokes coloured by layer or by thickness, nozzle axes as short lines,
+// a slider showing layers up to k, orbit and zoom. The G*-code text is in the page
+// (window.ISOLAYER_GCODE, put there by isolayer's write_viewer), so it needs no network.
+// Initial state from the URL's hash, e.g. viewer.html#color=thickness&layer=12&axes=0&travel=1&panel=0.
+import * as THREE from "three";
+import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
+
+import { colourAt, gradientCss } from "./colours.js";
+import { parseGstar } from "./gcode.js";
+
+const kMaxAxes = 1500;  // axis lines drawn at most (evenly subsampled beyond), so the strokes stay visible
+
+function hashOptions() {
+  const o = {};
+  for (const part of window.location.hash.replace(/^#/, "").split("&")) {
+    const [k, v] = part.split("=");
+    if (k) o[k] = decodeURIComponent(v ?? "");
+  }
+  return o;
+}
+
+function quantile(sorted, q) {
+  return sorted.length ? sorted[Math.min(sorted.length - 1, Math.round(q * (sorted.length - 1)))] : NaN;
+}
+
+// Segment end points and both colourings, sorted by layer so that "layers up to k" is a prefix.
+function buildPrints(plan) {
+  const prints = plan.prints.slice().sort((a, b) => Math.max(a.layer, 0) - Math.max(b.layer, 0));
+  const n = prints.length;
+  const positions = new Float32Array(6 * n);
+  const byLayer = new Float32Array(6 * n), byThickness = new Float32Array(6 * n);
+  const layerCount = Math.max(plan.layers.length, 1);
+  const taus = prints.map((p) => p.thickness).filter(Number.isFinite).sort((a, b) => a - b);
+  const range = { min: quantile(taus, 0.01), max: quantile(taus, 0.99), lo: quantile(taus, 0), hi: quantile(taus, 1) };
+  const prefix = new Array(layerCount).fill(0);  // prints in layers 0..s
+  prints.forEach((p, i) => {
+    positions.set([...p.from, ...p.to], 6 * i);
+    const cl = colourAt(layerCount > 1 ? Math.max(p.layer, 0) / (layerCount - 1) : 0.5);
+    const span = range.max - range.min;
+    const ct = Number.isFinite(p.thickness) ? colourAt(span > 0 ? (p.thickness - range.min) / span : 0.5) : [0.5, 0.5, 0.5];
+    byLayer.set([...cl, ...cl], 6 * i);
+    byThickness.set([...ct, ...ct], 6 * i);
+    prefix[Math.max(p.layer, 0)] = i + 1;
+  });
+  for (let s = 1; s < layerCount; ++s) prefix[s] = Math.max(prefix[s], prefix[s - 1]);
+  return { prints, positions, byLayer, byThickness, prefix, range };
+}
+
+// One short line along the nozzle axis at the end of every print segment (subsampled).
+function buildAxes(prints, length) {
+  const step = Math.max(1, Math.ceil(prints.length / kMaxAxes));
+  const positions = [], prefixByPrint = new Array(prints.length).fill(0);
+  for (let i = 0; i < prints.length; ++i) {
+    if (i % step === 0) {
+      const { to, axis } = prints[i];
+      positions.push(...to, to[0] + length * axis[0], to[1] + length * axis[1], to[2] + length * axis[2]);
+    }
+    prefixByPrint[i] = positions.length / 6;
+  }
+  return { positions: new Float32Array(positions), prefixByPrint };
+}
+
+function lineSegments(positions, colours, colour, opacity = 1) {
+  const g = new THREE.BufferGeometry();
+  g.setAttribute("position", new THREE.BufferAttribute(positions, 3));
+  if (colours) g.setAttribute("color", new THREE.BufferAttribute(colours, 3));
+  const m = colours ? new THREE.LineBasicMaterial({ vertexColors: true })
+                    : new THREE.LineBasicMaterial({ color: colour, transparent: opacity < 1, opacity });
+  return new THREE.LineSegments(g, m);
+}
+
+function fitCamera(camera, controls, box) {
+  const centre = box.getCenter(new THREE.Vector3());
+  const radius = Math.max(box.getSize(new THREE.Vector3()).length() / 2, 1);
+  const distance = (0.8 * radius) / Math.sin(THREE.MathUtils.degToRad(camera.fov / 2));  // the bounding sphere, a little cropped
+  camera.position.copy(centre).add(new THREE.Vector3(1, -1.4, 0.9).normalize().multiplyScalar(distance));
+  camera.near = distance / 100;
+  camera.far = distance * 10;
+  camera.updateProjectionMatrix();
+  controls.target.copy(centre);
+  controls.update();
+}
+
+function fmt(x, digits = 3) {
+  return Number.isFinite(x) ? x.toFixed(digits) : "–";
+}
+
+function main() {
+  const opts = hashOptions();
+  if (opts.panel === "0") document.getElementById("panel").style.display = "none";  // the canvas alone
+  const plan = parseGstar(window.ISOLAYER_GCODE || "");
+  const info = document.getElementById("info");
+  const built = buildPrints(plan);
+  const layerCount = Math.max(plan.layers.length, 1);
+
+  const canvas = document.getElementById("view");
+  let renderer;
+  try {
+    renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+  } catch (e) {
+    info.textContent = "WebGL is not available in this browser: " + e.message;
+    info.dataset.error = "webgl";
+    return;
+  }
+  renderer.setPixelRatio(window.devicePixelRatio);
+  renderer.setClearColor(0xffffff);
+  const scene = new THREE.Scene();
+  const camera = new THREE.PerspectiveCamera(40, 1, 0.1, 1000);
+  camera.up.set(0, 0, 1);  // the part's frame: base plane z = 0, build direction +Z
+  const controls = new OrbitControls(camera, canvas);
+
+  const strokes = lineSegments(built.positions, built.byLayer);
+  scene.add(strokes);
+  const box = new THREE.Box3().setFromBufferAttribute(strokes.geometry.getAttribute("position"));
+  if (built.prints.length === 0) box.set(new THREE.Vector3(-1, -1, 0), new THREE.Vector3(1, 1, 1));
+  const axisLength = 0.025 * box.getSize(new THREE.Vector3()).length();
+  const axes = buildAxes(built.prints, axisLength);
+  const axisLines = lineSegments(axes.positions, null, 0xd03030, 0.6);
+  scene.add(axisLines);
+  const travelPositions = new Float32Array(plan.travels.flatMap((t) => [...t.from, ...t.to]));
+  const travelLines = lineSegments(travelPositions, null, 0xb0b0b0, 0.8);
+  scene.add(travelLines);
+  fitCamera(camera, controls, box);
+
+  const el = (id) => document.getElementById(id);
+  const slider = el("layer"), colourSel = el("colour"), axesBox = el("axes"), travelBox = el("travel");
+  slider.max = String(layerCount - 1);
+  slider.value = String(Math.min(layerCount - 1, Number(opts.layer ?? layerCount - 1)));
+  if (!plan.canThickness) {
+    colourSel.querySelector('option[value="thickness"]').disabled = true;
+    el("note").textContent = "no filament diameter / step-over in the header: colour by layer only";
+  }
+  colourSel.value = opts.color === "thickness" && plan.canThickness ? "thickness" : "layer";
+  axesBox.checked = opts.axes !== "0";
+  travelBox.checked = opts.travel === "1";
+
+  const render = () => renderer.render(scene, camera);
+  const update = () => {
+    const s = Number(slider.value);
+    const shown = built.prefix[s] ?? 0;
+    strokes.geometry.setDrawRange(0, 2 * shown);
+    axisLines.geometry.setDrawRange(0, 2 * (shown ? axes.prefixByPrint[shown - 1] : 0));
+    axisLines.visible = axesBox.checked;
+    travelLines.visible = travelBox.checked;
+    const thickness = colourSel.value === "thickness";
+    strokes.geometry.setAttribute("color", new THREE.BufferAttribute(thickness ? built.byThickness : built.byLayer, 3));
+    const layer = plan.layers[s];
+    el("layer-label").textContent = `layers 1–${s + 1} of ${layerCount}` + (layer && Number.isFinite(layer.delta) ? ` (δ ${fmt(layer.delta, 2)} mm)` : "");
+    el("legend-bar").style.background = gradientCss();
+    el("legend-lo").textContent = thickness ? `${fmt(built.range.min, 2)} mm` : "first layer";
+    el("legend-hi").textContent = thickness ? `${fmt(built.range.max, 2)} mm` : "last layer";
+    render();
+  };
+  const resize = () => {
+    const w = canvas.clientWidth, h = canvas.clientHeight;
+    renderer.setSize(w, h, false);
+    camera.aspect = w / Math.max(h, 1);
+    camera.updateProjectionMatrix();
+    render();
+  };
+  for (const c of [slider, colourSel, axesBox, travelBox]) c.addEventListener("input", update);
+  controls.addEventListener("change", render);
+  window.addEventListener("resize", resize);
+
+  const length = built.prints.reduce((sum, p) => sum + p.ds, 0);
+  info.textContent = `${plan.layers.length} layers, ${built.prints.length} print moves, ${fmt(length, 1)} mm printed, ` +
+    `${fmt(plan.extruded, 1)} mm filament` + (plan.canThickness ? `, thickness ${fmt(built.range.lo, 2)}–${fmt(built.range.hi, 2)} mm` : "");
+  // Figures for tests and scripts (headless Chromium's --dump-dom reads them).
+  Object.assign(info.dataset, {
+    layers: String(plan.layers.length), prints: String(built.prints.length), travels: String(plan.travels.length),
+    axes: String(axes.positions.length / 6), thicknessMin: String(built.range.lo), thicknessMax: String(built.range.hi),
+    ready: "1",
+  });
+  resize();
+  update();
+}
+
+main();
