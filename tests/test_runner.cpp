@@ -104,7 +104,7 @@ TEST(Runner, RunsThenResumesWithoutRedoingWork) {
   EXPECT_EQ(test::files_in(out),
             (std::vector<std::string>{"contours.h5", "contours.xmf", "field.h5", "field.xmf", "fill.h5", "fill.xmf",
                                       "harmonic.h5", "harmonic.xmf", "path.h5", "path.xmf", "post.h5", "print.bc.gcode",
-                                      "print.gcode", "report.json", "slice.h5", "slice.xmf"}));
+                                      "print.gcode", "print.html", "report.json", "slice.h5", "slice.xmf"}));
   EXPECT_TRUE(nlohmann::json::parse(test::read_text(out / "report.json"))["gcode"].contains("estimated_time_s"));
   const auto report = nlohmann::json::parse(test::read_text(out / "report.json"));
   EXPECT_EQ(report["model"]["file"], "mushroom.stl");

@@ -5,10 +5,8 @@ target_include_directories(isolayer_post PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PR
 target_link_libraries(isolayer_post PUBLIC isolayer_common isolayer_slice)
 
 add_library(isolayer_post_io STATIC post_io.cpp)
-target_link_libraries(isolayer_post_io PUBLIC isolayer_post PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(isolayer_post_io PUBLIC isolayer_post PRIVATE isolayer_viewer nlohmann_json::nlohmann_json)
 
 # The executable reads path.h5 through the path stage's reader.
-if(EXISTS ${PROJECT_SOURCE_DIR}/stages/path/path_io.h)
-  add_executable(isolayer-post main.cpp)
-  target_link_libraries(isolayer-post PRIVATE isolayer_post_io isolayer_path_io isolayer_slice_io)
-endif()
+add_executable(isolayer-post main.cpp)
+target_link_libraries(isolayer-post PRIVATE isolayer_post_io isolayer_path_io isolayer_slice_io)

@@ -1,5 +1,6 @@
 #pragma once
-// The post stage's outputs: print.gcode and print.<kinematics>.gcode beside the artefact (each
+// The post stage's outputs: print.gcode, print.<kinematics>.gcode and print.html (the toolpath
+// viewer) beside the artefact (each
 // written to a temporary name and renamed), then post.h5 (schemas/post.json) with the passes'
 // places in the G*-code, the report fragment and, in its `side_files` attribute, the names and
 // XXH3 hashes of the files written, so that the runner can tell whether they are still fresh.
@@ -12,6 +13,7 @@
 namespace isolayer::post {
 
 inline constexpr const char* kGStarFile = "print.gcode";
+inline constexpr const char* kViewerFile = "print.html";  // the self-contained toolpath viewer
 
 // The machine file's name: print.<kinematics>.gcode.
 std::string machine_file_name(const std::string& kinematics);
