@@ -61,7 +61,10 @@ std::vector<ParamSpec> param_specs() {
       number_param("lift_mm", 2.0, 0, 100, "mm", "lift along the nozzle axis before a travel", true),
       number_param("max_lift_mm", 32.0, 0, 1000, "mm", "largest lift tried before going over the top of the part", true),
       number_param("clearance_mm", 1.0, 0, 100, "mm", "smallest distance of a travel from printed material", true),
-      number_param("travel_voxel_mm", 1.0, 0, 10, "mm", "voxel of the travel-check distance grid", true),
+      choice_param("travel_queries", "trees", {"trees", "grid"},
+                   "what answers the travel checks: the printed part's per-surface AABB trees, or its distance grid "
+                   "as well (the same exact distances; the grid costs a narrow band per patch)"),
+      number_param("travel_voxel_mm", 1.0, 0, 10, "mm", "voxel of the travel-check distance grid (travel_queries = grid)", true),
       number_param("nozzle_temp_c", 210, 0, 500, "°C", "nozzle temperature"),
       number_param("bed_temp_c", 60, 0, 200, "°C", "bed temperature (0: no bed heating)"),
       number_param("fan_percent", 100, 0, 100, "%", "part cooling fan from the second print position on"),
@@ -96,6 +99,7 @@ PostOptions options_from(const Params& p) {
   t.max_lift_mm = p.number("max_lift_mm");
   t.clearance_mm = p.number("clearance_mm");
   t.voxel_mm = p.number("travel_voxel_mm");
+  t.use_grid = p.choice("travel_queries") == "grid";
   t.sample_mm = std::min(t.voxel_mm, t.clearance_mm) / 2;
   if (t.max_lift_mm < t.lift_mm) throw InputError("post.max_lift_mm must not be below post.lift_mm");
   o.travel_feed = p.number("travel_feed_mm_min");

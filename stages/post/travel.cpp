@@ -110,6 +110,7 @@ class Planner {
     slice::PrintedPartOptions g;
     g.voxel_size = o.voxel_mm;
     g.band = o.clearance_mm + 2 * o.voxel_mm;
+    g.use_grid = o.use_grid;
     return g;
   }
 
@@ -186,7 +187,10 @@ class Planner {
     const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / o_.sample_mm)));
     for (int i = 0; i <= n; ++i) {
       const slice::Thickness t = grid_.exact_distance(a + (b - a) * (static_cast<double>(i) / n));
-      if (!t.beyond_band && t.distance < o_.clearance_mm) return false;
+      // Unsigned: the printed region is filled by layers less than two clearances apart, so
+      // a segment through it comes within the clearance of one of them; the side of a far
+      // open surface says nothing about being inside.
+      if (t.found && std::abs(t.distance) < o_.clearance_mm) return false;
     }
     return true;
   }

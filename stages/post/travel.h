@@ -22,6 +22,10 @@ struct TravelOptions {
   double max_lift_mm = 32.0;   // lifts double up to this; beyond, the travel goes over the top
   double clearance_mm = 1.0;   // smallest distance a transit keeps from printed material
   double voxel_mm = 1.0;       // of the travel-check grid (coarser than the slice stage's; distances stay exact)
+  // The printed part's per-surface AABB trees alone answer the checks (a travel samples few
+  // points per patch, so building each patch's narrow band would cost more than it saves);
+  // true: the distance grid as well. Both give the same exact distances.
+  bool use_grid = false;
   double sample_mm = 0.5;      // spacing of the checked points along a transit; below 2 clearances, a
                                // transit through a surface has a sample within half a spacing of it
 };
