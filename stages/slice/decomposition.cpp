@@ -22,6 +22,40 @@ Points3 growth_normals(const TriangleMesh& mesh, const Eigen::Vector3d& growth) 
   return n;
 }
 
+// Cuts away the faces of a patch that touch a vertex below printed material (negative
+// thickness) and the vertices left unused; returns the faces removed.
+std::size_t trim_inside_printed(LayerPatch& p) {
+  std::vector<int> kept_faces;
+  for (Eigen::Index f = 0; f < p.mesh.F.rows(); ++f)
+    if (p.thickness(p.mesh.F(f, 0)) >= 0 && p.thickness(p.mesh.F(f, 1)) >= 0 && p.thickness(p.mesh.F(f, 2)) >= 0)
+      kept_faces.push_back(static_cast<int>(f));
+  const std::size_t removed = static_cast<std::size_t>(p.mesh.F.rows()) - kept_faces.size();
+  if (removed == 0) return 0;
+  std::vector<int> new_index(static_cast<std::size_t>(p.mesh.V.rows()), -1);
+  int n = 0;
+  for (int f : kept_faces)
+    for (int k = 0; k < 3; ++k)
+      if (int& id = new_index[static_cast<std::size_t>(p.mesh.F(f, k))]; id < 0) id = n++;
+  LayerPatch out = p;
+  out.mesh.V.resize(n, 3);
+  out.support.resize(n, 3);
+  out.thickness.resize(n);
+  for (std::size_t v = 0; v < new_index.size(); ++v) {
+    const int i = new_index[v];
+    if (i < 0) continue;
+    out.mesh.V.row(i) = p.mesh.V.row(static_cast<Eigen::Index>(v));
+    out.support.row(i) = p.support.row(static_cast<Eigen::Index>(v));
+    out.thickness(i) = p.thickness(static_cast<Eigen::Index>(v));
+  }
+  out.mesh.F.resize(static_cast<Eigen::Index>(kept_faces.size()), 3);
+  for (std::size_t i = 0; i < kept_faces.size(); ++i)
+    for (int k = 0; k < 3; ++k) out.mesh.F(static_cast<Eigen::Index>(i), k) = new_index[static_cast<std::size_t>(p.mesh.F(kept_faces[i], k))];
+  out.on_boundary = boundary_vertices(out.mesh);
+  out.clipped = true;
+  p = std::move(out);
+  return removed;
+}
+
 // The layer patches of one level: fill, harmonic map, clip to the part (patches in parallel).
 std::vector<LayerPatch> build_level(const contours::Level& level, const harmonic::SolidClipper& solid,
                                     const DecompositionOptions& o) {
@@ -157,6 +191,13 @@ Decomposition decompose(const field::FieldResult& field, const harmonic::SolidCl
     if (reached_top && max_thickness(patches) < o.tau_min) {
       ++d.dropped_top_levels;
       break;
+    }
+    if (!planar && record.min_thickness < 0) {
+      for (auto& p : patches)
+        if (const std::size_t removed = trim_inside_printed(p)) ++d.trimmed_patches, d.trimmed_faces += removed;
+      patches.erase(std::remove_if(patches.begin(), patches.end(), [](const LayerPatch& p) { return p.mesh.F.rows() == 0; }),
+                    patches.end());
+      record.min_thickness = min_thickness(patches);
     }
     record.delta = level.delta;
     record.interval = interval;

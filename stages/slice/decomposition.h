@@ -50,6 +50,10 @@ struct Decomposition {
   std::vector<LayerPatch> patches;
   std::vector<LevelRecord> levels;
   std::size_t intersections = 0;  // final layers with a vertex below printed material
+  // Layers that still dipped into printed material after Eq. 11 (rebuilds exhausted, or the
+  // top reached): the faces inside were cut away, since that material is printed already.
+  std::size_t trimmed_patches = 0;
+  std::size_t trimmed_faces = 0;
   std::size_t dropped_top_levels = 0;  // a last level thinner than τ_l everywhere, not kept
 };
 

@@ -42,6 +42,8 @@ nlohmann::json slice_report(const Decomposition& c, const Decomposition& p, doub
                   {{"min", quantile(t, 0)}, {"p01", quantile(t, 0.01)}, {"median", quantile(t, 0.5)}, {"p99", quantile(t, 0.99)}, {"max", quantile(t, 1)}}},
                  {"intersections", c.intersections},
                  {"dropped_top_levels", c.dropped_top_levels},
+                 {"trimmed_patches", c.trimmed_patches},
+                 {"trimmed_faces", c.trimmed_faces},
                  {"rectifications", rect}};
   j["ht"] = {{"threshold", threshold}, {"curved", ht_summary(c, threshold)}, {"planar", ht_summary(p, threshold)}};
   j["ht"]["planar"]["layer_count"] = p.levels.size();
