@@ -52,7 +52,7 @@ add_subdirectory(stages)
 
 enable_testing()
 add_subdirectory(tests)
-add_subdirectory(tools/bench)
+add_subdirectory(bench)
 if(ISOLAYER_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Times the slice stage alone (field.h5 made first, not timed) and prints a markdown table.
 
-    /usr/bin/python3 tools/bench/slice.py [--models DIR] [--set KEY=VALUE ...] [MODEL ...]
+    /usr/bin/python3 bench/slice.py [--models DIR] [--set KEY=VALUE ...] [MODEL ...]
 
 For each model: `isolayer-field` once, then `isolayer-slice` under GNU time (wall time and
 peak memory), and the figures of the slice.h5 report (layers, Eq. 11 rebuilds,
@@ -17,16 +17,14 @@ import tempfile
 
 import h5py  # Debian's python3-h5py (tools/setup installs it)
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from run import ROOT, timed as timed_run  # bench/run.py: GNU time around a command
+
 BIN = os.path.join(ROOT, "build", "bin")
 
 
 def timed(cmd):
-    p = subprocess.run(["/usr/bin/time", "-f", "%e %M"] + cmd, capture_output=True, text=True)
-    if p.returncode != 0:
-        raise SystemExit(f"{' '.join(cmd)} failed:\n{p.stderr}")
-    wall, kib = p.stderr.strip().splitlines()[-1].split()
-    return float(wall), int(kib) / 1024.0
+    wall, peak, _, _ = timed_run(cmd, " ".join(cmd))
+    return wall, peak
 
 
 def report(path):

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tools/bench/field.sh [MODELS_DIR]: runs build/bin/isolayer-bench-field (build it first with
+# bench/field.sh [MODELS_DIR]: runs build/bin/isolayer-bench-field (build it first with
 # `cmake --build build -j2`) on bunny.obj (heat, compared with exact geodesics) and
 # bunny_large.stl (heat only), with the field stage's default options, and prints a markdown
 # table. Targets: field_s < 0.5 s on bunny.obj and < 10 s on bunny_large.stl.
@@ -7,7 +7,7 @@
 # table still has its read and geodesic figures. The raw key=value lines go to stderr.
 # Exit status 1 when a run failed or missed its target.
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 models="${1:-$root/../shared/models}"
 [[ -d "$models" ]] || { echo "field.sh: no models directory $models" >&2; exit 1; }
 models="$(cd "$models" && pwd)"
