@@ -2,6 +2,7 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/polygon_soup_io.h>
+#include <CGAL/boost/graph/helpers.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
@@ -191,6 +192,10 @@ LoadedMesh read_solid(const std::filesystem::path& path) {
     for (auto f : s.faces())
       if (CGAL::halfedges_around_face(s.halfedge(f), s).size() > 3) ++r.triangulated_polygons;
     if (!PMP::triangulate_faces(s)) throw InputError(where + "a polygon could not be triangulated");
+    // A polygon with three corners in a line can triangulate into a broken mesh (a face
+    // folded onto its neighbour), on which the checks below never end: found by fuzzing.
+    if (!CGAL::is_valid_polygon_mesh(s) || !CGAL::is_triangle_mesh(s))
+      throw InputError(where + "a polygon could not be triangulated (it is degenerate: corners in a line)");
     r.notes.push_back("triangulated " + std::to_string(r.triangulated_polygons) + " polygons of more than 3 vertices");
   }
   r.reoriented = check_surface(s, where, r);

@@ -25,7 +25,7 @@ isolayer_test(test_field SOURCES test_field.cpp LIBS isolayer_field_io isolayer_
 isolayer_test(test_mesh_validation SOURCES test_mesh_validation.cpp LIBS isolayer_meshio)
 isolayer_test(test_bad_inputs SOURCES test_bad_inputs.cpp LIBS isolayer_meshio nlohmann_json::nlohmann_json)
 isolayer_test(test_bad_params SOURCES test_bad_params.cpp)
-isolayer_test(test_corruption SOURCES test_corruption.cpp)
+isolayer_test(test_corruption SOURCES test_corruption.cpp LIBS isolayer_runner)
 isolayer_test(test_runner SOURCES test_runner.cpp LIBS isolayer_field_io isolayer_runner)
 
 # Solids built by CGAL booleans, for the tests that need branches, feet and holes.

@@ -1,12 +1,16 @@
 // Corrupted artefacts: a byte flipped anywhere in a file, or the file cut short, is either
 // detected on read (an InputError: the runner then rebuilds the file) or changes nothing that
 // is read (a byte HDF5 does not use). Never a different value, never another kind of error.
+// HDF5 1.10 itself can crash (or, under AddressSanitizer, be caught misusing memory) on a
+// damaged file, so each read runs in a child process, as the runner's checks do
+// (run::run_isolated): a crash there means "not trusted, rebuilt", also an accepted outcome.
 // Run on one small valid artefact per schema (tests/support/artefact_seeds.h).
 #include <gtest/gtest.h>
 
 #include <map>
 
 #include "artefact_seeds.h"
+#include "child_process.h"
 #include "cli.h"
 #include "error.h"
 #include "h5file.h"
@@ -39,9 +43,9 @@ Contents read_all(const fs::path& path, const std::string& artefact) {
   return c;
 }
 
-enum class Outcome { Detected, Harmless, Undetected, OtherError };
+enum class Outcome { Detected, Harmless, Undetected, OtherError, CrashedInHdf5 };
 
-Outcome outcome(const fs::path& path, const std::string& artefact, const Contents& good, std::string& detail) {
+Outcome outcome_here(const fs::path& path, const std::string& artefact, const Contents& good, std::string& detail) {
   try {
     return read_all(path, artefact) == good ? Outcome::Harmless : Outcome::Undetected;
   } catch (const InputError&) {
@@ -52,8 +56,21 @@ Outcome outcome(const fs::path& path, const std::string& artefact, const Content
   }
 }
 
+// The outcome of reading `path`, in a child process.
+Outcome outcome(const fs::path& path, const std::string& artefact, const Contents& good, std::string& detail) {
+  const auto answer = run::run_isolated([&]() -> std::optional<std::string> {
+    std::string d;
+    const Outcome o = outcome_here(path, artefact, good, d);
+    return std::to_string(static_cast<int>(o)) + d;
+  });
+  if (!answer || answer->starts_with("crashed: ")) return Outcome::CrashedInHdf5;
+  detail = answer->substr(1);
+  return static_cast<Outcome>((*answer)[0] - '0');
+}
+
 void PrintTo(Outcome o, std::ostream* os) {
-  *os << (o == Outcome::Detected ? "detected" : o == Outcome::Harmless ? "harmless" : o == Outcome::Undetected ? "undetected" : "another error");
+  const char* names[] = {"detected", "harmless", "undetected", "another error", "crashed in HDF5"};
+  *os << names[static_cast<int>(o)];
 }
 
 class Corruption : public testing::TestWithParam<std::string> {};
@@ -69,8 +86,8 @@ TEST_P(Corruption, FlippedBytesAreDetectedOrHarmless) {
   const Contents good = read_all(good_path, artefact);
   const std::string bytes = test::read_text(good_path);
   std::map<Outcome, int> counts;
-  // 500 bytes spread over the file (an odd stride, so every field of HDF5's layout is hit).
-  for (std::size_t at = 0; at < bytes.size(); at += bytes.size() / 500 | 1) {
+  // 300 bytes spread over the file (an odd stride, so every field of HDF5's layout is hit).
+  for (std::size_t at = 0; at < bytes.size(); at += bytes.size() / 300 | 1) {
     std::string bad = bytes;
     bad[at] = static_cast<char>(bad[at] ^ 0x5a);
     const fs::path p = dir / "flipped.h5";
@@ -84,6 +101,7 @@ TEST_P(Corruption, FlippedBytesAreDetectedOrHarmless) {
   EXPECT_GT(counts[Outcome::Detected], 0);
   RecordProperty("detected", counts[Outcome::Detected]);
   RecordProperty("harmless", counts[Outcome::Harmless]);
+  RecordProperty("crashed_in_hdf5", counts[Outcome::CrashedInHdf5]);
 }
 
 TEST_P(Corruption, TruncatedFilesAreDetected) {

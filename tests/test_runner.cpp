@@ -185,11 +185,19 @@ TEST(Runner, KilledAtTwentyMomentsThenRestartedGivesIdenticalOutput) {
     const std::string& stage = stages[k].name;
     const int count = kMoments / static_cast<int>(stages.size()) + (static_cast<int>(k) < kMoments % static_cast<int>(stages.size()));
     for (int j = 0; j < count; ++j) {
-      // From the stage's start to 70 % of its clean time (later ones could miss it).
-      const auto delay = std::chrono::milliseconds(static_cast<int>(700.0 * timing.value(stage, 0.0) * j / count));
-      const std::string moment = stage + " + " + std::to_string(delay.count()) + " ms";
-      EXPECT_TRUE(run_and_kill(out, stage, delay)) << "the run ended before " << moment;
-      ++kills;
+      // From the stage's start to 70 % of its clean time. Only in the last stage can a kill
+      // come too late (the run has ended): then that stage is made to run again (its output
+      // removed) and killed sooner.
+      auto delay = std::chrono::milliseconds(static_cast<int>(700.0 * timing.value(stage, 0.0) * j / count));
+      bool killed = false;
+      std::string moment;
+      for (int attempt = 0; attempt < 4 && !killed; ++attempt, delay /= 2) {
+        moment = stage + " + " + std::to_string(delay.count()) + " ms";
+        killed = run_and_kill(out, stage, delay);
+        if (!killed) std::filesystem::remove(out / (stage + ".h5"));
+      }
+      EXPECT_TRUE(killed) << "the run ended before " << moment << " four times";
+      kills += killed;
       for (const auto& f : test::files_in(out))
         if (f.ends_with(".h5")) EXPECT_EQ(hash_file(out / f), hash_file(clean / f)) << f << " after a kill at " << moment;
     }

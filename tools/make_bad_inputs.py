@@ -293,6 +293,10 @@ def corpus():
     case("property_before_element.ply", "a PLY header with a property before any element",
          ply_text(b).replace("element vertex 8\n", "", 1).replace("element face 12", "element vertex 8\nelement face 12"),
          "PLY property before any element on line 4")
+    # Found by fuzzing: a pentagon with three corners in a line triangulated into a broken
+    # mesh on which the validation never ended.
+    case("degenerate_pentagon.obj", "an OBJ whose pentagon has three corners in a line",
+         obj_text(with_point(house(), 3, (5.0, 0.0, 0.0))), "a polygon could not be triangulated")
     case("bad_count.off", "an OFF header whose count is a word", off_text(b).replace("8 12 0", "eight 12 0"),
          "OFF header: 'eight' is not a count")
 
