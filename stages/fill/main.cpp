@@ -8,6 +8,7 @@
 #include "fill_io.h"
 #include "fill_params.h"
 #include "log.h"
+#include "parallel_each.h"
 #include "stage_cli.h"
 
 using namespace isolayer;
@@ -28,19 +29,14 @@ void run(const StageContext& ctx) {
       loops.push_back(std::move(l));
       dps.push_back(p.frame.dp);
     }
-  std::vector<std::string> errors(patches.size());
   Progress progress("fill", static_cast<long>(patches.size()));
-  tbb::parallel_for(std::size_t{0}, patches.size(), [&](std::size_t i) {
-    progress.step();
-    try {
-      patches[i].patch = fill::fill_patch(loops[i], dps[i], o);
-    } catch (const std::exception& e) {
-      errors[i] = e.what();
-    }
-  });
-  for (std::size_t i = 0; i < patches.size(); ++i)
-    if (!errors[i].empty())
-      throw std::runtime_error("patch " + std::to_string(i) + " at δ = " + std::to_string(patches[i].delta) + ": " + errors[i]);
+  parallel_each(
+      patches.size(),
+      [&](std::size_t i) {
+        progress.step();
+        patches[i].patch = fill::fill_patch(loops[i], dps[i], o);
+      },
+      [&](std::size_t i) { return "patch " + std::to_string(i) + " at δ = " + std::to_string(patches[i].delta); });
   std::size_t circle = 0, triangles = 0;
   for (const auto& p : patches) {
     circle += p.patch.flattening == fill::Flattening::CircleMap;

@@ -9,6 +9,7 @@
 #include "harmonic_io.h"
 #include "harmonic_params.h"
 #include "log.h"
+#include "parallel_each.h"
 #include "stage_cli.h"
 
 using namespace isolayer;
@@ -21,24 +22,19 @@ void run(const StageContext& ctx) {
   const harmonic::SolidClipper solid(part.mesh);
   const double tolerance = ctx.params.number("outside_tolerance_mm");
   std::vector<harmonic::Layer> layers(patches.size());
-  std::vector<std::string> errors(patches.size());
   Progress progress("harmonic maps", static_cast<long>(patches.size()));
-  tbb::parallel_for(std::size_t{0}, patches.size(), [&](std::size_t i) {
-    progress.step();
-    try {
-      const auto& p = patches[i];
-      layers[i].level = p.level;
-      layers[i].delta = p.delta;
-      layers[i].pca_normal = p.patch.frame.dp;
-      layers[i].mesh = harmonic::harmonic_layer(p.patch.planar, p.patch.position, p.patch.on_boundary);
-      layers[i].outside_before = solid.outside_vertices(layers[i].mesh, p.patch.on_boundary, tolerance);
-    } catch (const std::exception& e) {
-      errors[i] = e.what();
-    }
-  });
-  for (std::size_t i = 0; i < layers.size(); ++i)
-    if (!errors[i].empty())
-      throw std::runtime_error("layer patch " + std::to_string(i) + " at δ = " + std::to_string(patches[i].delta) + ": " + errors[i]);
+  parallel_each(
+      patches.size(),
+      [&](std::size_t i) {
+        progress.step();
+        const auto& p = patches[i];
+        layers[i].level = p.level;
+        layers[i].delta = p.delta;
+        layers[i].pca_normal = p.patch.frame.dp;
+        layers[i].mesh = harmonic::harmonic_layer(p.patch.planar, p.patch.position, p.patch.on_boundary);
+        layers[i].outside_before = solid.outside_vertices(layers[i].mesh, p.patch.on_boundary, tolerance);
+      },
+      [&](std::size_t i) { return "layer patch " + std::to_string(i) + " at δ = " + std::to_string(patches[i].delta); });
   tbb::parallel_for(std::size_t{0}, layers.size(), [&](std::size_t i) {
     if (layers[i].outside_before == 0) return;
     layers[i].mesh = solid.clipped(layers[i].mesh, tolerance);

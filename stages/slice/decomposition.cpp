@@ -10,6 +10,7 @@
 #include "harmonic.h"
 #include "log.h"
 #include "mesh_geometry.h"
+#include "parallel_each.h"
 
 namespace isolayer::slice {
 namespace {
@@ -60,31 +61,26 @@ std::size_t trim_inside_printed(LayerPatch& p) {
 std::vector<LayerPatch> build_level(const contours::Level& level, const harmonic::SolidClipper& solid,
                                     const DecompositionOptions& o) {
   std::vector<LayerPatch> out(level.patches.size());
-  std::vector<std::string> errors(out.size());
-  tbb::parallel_for(std::size_t{0}, out.size(), [&](std::size_t i) {
-    try {
-      const auto& patch = level.patches[i];
-      std::vector<Points3> loops;
-      for (int l : patch.loops) loops.push_back(level.contour.loops[static_cast<std::size_t>(l)].points);
-      const fill::FilledPatch f = fill::fill_patch(loops, patch.frame.dp, o.fill);
-      LayerPatch& p = out[i];
-      p.delta = level.delta;
-      p.growth = f.frame.dp;
-      p.mesh = harmonic::harmonic_layer(f.planar, f.position, f.on_boundary);
-      p.on_boundary = f.on_boundary;
-      if (solid.outside_vertices(p.mesh, p.on_boundary, o.outside_tolerance) > 0) {
-        // Clipping renumbers vertices: the boundary is then the clipped mesh's border.
-        p.mesh = solid.clipped(p.mesh, o.outside_tolerance);
-        p.clipped = true;
-        p.on_boundary = boundary_vertices(p.mesh);
-      }
-    } catch (const std::exception& e) {
-      errors[i] = e.what();
-    }
-  });
-  for (std::size_t i = 0; i < errors.size(); ++i)
-    if (!errors[i].empty())
-      throw std::runtime_error("level δ = " + std::to_string(level.delta) + ", patch " + std::to_string(i) + ": " + errors[i]);
+  parallel_each(
+      out.size(),
+      [&](std::size_t i) {
+        const auto& patch = level.patches[i];
+        std::vector<Points3> loops;
+        for (int l : patch.loops) loops.push_back(level.contour.loops[static_cast<std::size_t>(l)].points);
+        const fill::FilledPatch f = fill::fill_patch(loops, patch.frame.dp, o.fill);
+        LayerPatch& p = out[i];
+        p.delta = level.delta;
+        p.growth = f.frame.dp;
+        p.mesh = harmonic::harmonic_layer(f.planar, f.position, f.on_boundary);
+        p.on_boundary = f.on_boundary;
+        if (solid.outside_vertices(p.mesh, p.on_boundary, o.outside_tolerance) > 0) {
+          // Clipping renumbers vertices: the boundary is then the clipped mesh's border.
+          p.mesh = solid.clipped(p.mesh, o.outside_tolerance);
+          p.clipped = true;
+          p.on_boundary = boundary_vertices(p.mesh);
+        }
+      },
+      [&](std::size_t i) { return "level δ = " + std::to_string(level.delta) + ", patch " + std::to_string(i); });
   return out;
 }
 
