@@ -20,9 +20,10 @@ bool next_line(std::string_view& text, std::string_view& line) {
 }
 
 std::string fixed(double value, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
-  std::string s(buf);
+  // std::to_chars prints exactly what printf's "%.*f" would (the C locale), several times faster.
+  char buf[400];
+  const auto r = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::fixed, decimals);
+  std::string s(buf, r.ec == std::errc() ? r.ptr : buf);
   // A value that rounds to zero prints without its sign, so equal poses give equal text.
   if (s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s.erase(0, 1);
   return s;
