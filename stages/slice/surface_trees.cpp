@@ -73,7 +73,8 @@ NearestTriangle SurfaceTrees::nearest(const Eigen::Vector3d& p) const {
     const Eigen::Vector3d closest(c.x(), c.y(), c.z());
     const double d2 = (closest - p).squaredNorm();
     const std::int64_t index = t.first_index + std::int64_t(primitive - t.triangles.cbegin());
-    if (d2 < best.squared_distance || (d2 == best.squared_distance && index < best.index))
+    // best.index < 0: the first tree always answers, even when the distance overflows to inf.
+    if (best.index < 0 || d2 < best.squared_distance || (d2 == best.squared_distance && index < best.index))
       best = {d2, index, closest};
   }
   return best;
