@@ -131,7 +131,6 @@ SliceLayers read_slice_layers(const std::filesystem::path& path) {
   SliceLayers layers;
   layers.delta = r.read_doubles("curved/patches/delta").data;
   layers.meshes.resize(order.size());
-  const auto thickness = r.read_doubles("curved/mesh/thickness").data;
   const auto support = r.read_matrix<double>("curved/mesh/support");
   const auto boundary = r.read_ints("curved/mesh/on_boundary").data;
   for (std::size_t i = 0; i < order.size(); ++i) {
@@ -139,7 +138,6 @@ SliceLayers read_slice_layers(const std::filesystem::path& path) {
     layers.meshes[i].V = V.middleRows(v_off[i], v_off[i + 1] - v_off[i]);
     layers.meshes[i].F = F.middleRows(f_off[i], f_off[i + 1] - f_off[i]);
     const auto n = v_off[i + 1] - v_off[i];
-    layers.thickness.push_back(Eigen::Map<const Eigen::VectorXd>(thickness.data() + v_off[i], n));
     layers.support.push_back(support.middleRows(v_off[i], n));
     layers.on_boundary.emplace_back(boundary.begin() + v_off[i], boundary.begin() + v_off[i + 1]);
   }

@@ -11,13 +11,12 @@ namespace isolayer::slice {
 void write_slice(const std::filesystem::path& path, const Decomposition& curved, const Decomposition& planar,
                  double ht_threshold, const h5::Provenance& provenance);
 
-// The final curved layer patches as the post stage needs them (its travel check): per patch
-// its mesh and print order position, in slice.h5's patch order.
+// The final curved layer patches as the path stage (supporting points, boundary) and the post
+// stage (meshes for its travel check) need them, in slice.h5's patch order.
 struct SliceLayers {
   std::vector<TriangleMesh> meshes;
   std::vector<int> order;
   std::vector<double> delta;
-  std::vector<Eigen::VectorXd> thickness;  // per patch, per vertex: signed distance to what was printed before
   std::vector<Points3> support;            // per patch, per vertex: the supporting point q'
   std::vector<std::vector<bool>> on_boundary;
 };
