@@ -5,7 +5,7 @@ find_package(OpenVDB REQUIRED)
 
 add_library(isolayer_slice STATIC printed_part.cpp surface_trees.cpp)
 target_include_directories(isolayer_slice PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(isolayer_slice PUBLIC isolayer_common PRIVATE OpenVDB::openvdb CGAL::CGAL)
+target_link_libraries(isolayer_slice PUBLIC isolayer_common PRIVATE OpenVDB::openvdb)
 
 # The decomposition (Section 2.3), its artefact I/O and the thin main.
 add_library(isolayer_slice_decomposition STATIC decomposition.cpp)

@@ -44,6 +44,8 @@
 // indices from neighbouring voxels beyond the first one or two voxels from the surface, so
 // that holds only approximately far from the surface; step 2 makes up for it.
 #include "printed_part.h"
+
+#include "closest_point.h"
 #include "surface_trees.h"
 
 #include <openvdb/openvdb.h>
@@ -90,58 +92,6 @@ struct Hit {
   // The order that decides the answer: distance first, then the smaller index.
   bool better_than(const Hit& o) const { return d2 < o.d2 || (d2 == o.d2 && index < o.index); }
 };
-
-// Closest point to p on the segment [a, b].
-Vec3 closest_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  if (!(len2 > 0)) return a;
-  const double t = std::clamp((p - a).dot(ab) / len2, 0.0, 1.0);
-  return a + t * ab;
-}
-
-// Closest point to p on triangle abc: Ericson's Voronoi-region method. Degenerate
-// triangles (zero area or repeated corners) fall back to the closest of the three edges.
-Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;  // vertex region a
-
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;  // vertex region b
-
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;  // vertex region c
-
-  const double vc = d1 * d4 - d3 * d2;
-  const double vb = d5 * d2 - d1 * d6;
-  const double va = d3 * d6 - d5 * d4;
-  const double sum = va + vb + vc;  // = |ab x ac|^2 >= 0
-  const double area_scale = ab.squaredNorm() * ac.squaredNorm();
-  if (!(sum > 1e-24 * area_scale) || !std::isfinite(sum)) {
-    // Degenerate: the triangle is a segment (or a point).
-    const Vec3 q[3] = {closest_on_segment(p, a, b), closest_on_segment(p, b, c),
-                       closest_on_segment(p, c, a)};
-    int best = 0;
-    double best_d = (p - q[0]).squaredNorm();
-    for (int i = 1; i < 3; ++i) {
-      const double d = (p - q[i]).squaredNorm();
-      if (d < best_d) best_d = d, best = i;
-    }
-    return q[best];
-  }
-
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;  // edge ab
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;  // edge ac
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {                    // edge bc
-    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    return b + w * (c - b);
-  }
-  const double denom = 1.0 / sum;  // interior
-  return a + ab * (vb * denom) + ac * (vc * denom);
-}
 
 // The triangles the descents of one query have walked through. Small: a descent takes a
 // few steps; past the capacity nothing is remembered (costs repeated work, not accuracy).
@@ -418,11 +368,8 @@ Thickness PrintedPart::Impl::signed_answer(const Vec3& p, double d2, std::int64_
 
 Thickness PrintedPart::Impl::beyond(const Vec3& p) const {
   if (far.empty()) return {options.band, Vec3::Zero(), true, false};
-  // The distance recomputed on the triangle the trees found, by the same arithmetic as the
-  // grid's answers, so that both give bit-identical results (the level choice downstream is
-  // sensitive to the last bit through Eq. 11).
-  const Hit h = evaluate(p, openvdb::Int32(far.nearest(p).index));
-  return signed_answer(p, h.d2, h.index, h.point, true);
+  const NearestTriangle n = far.nearest(p);
+  return signed_answer(p, n.squared_distance, n.index, n.point, true);
 }
 
 Thickness PrintedPart::Impl::exact(const Vec3& p) const {

@@ -1,12 +1,17 @@
 #pragma once
 // Exact nearest-triangle search over the surfaces of the printed part, for the queries that
-// fall outside the distance grid's narrow band (PrintedPart). One CGAL AABB tree per added
-// surface, built once when the surface is added and never rebuilt; a query visits the trees
-// in order of their bounding boxes' distance and stops when no box can hold anything closer.
-// Kept apart from printed_part.cpp so that CGAL and OpenVDB headers never meet.
+// fall outside the distance grid's narrow band (PrintedPart), or for all of them when there
+// is no grid. One bounding-volume hierarchy per added surface, built once when the surface
+// is added and never rebuilt; a query visits the surfaces in order of their bounding boxes'
+// distance, each search pruned by the nearest distance found so far over all of them, and
+// stops when no box can hold anything nearer.
+//
+// The hierarchy is ours rather than CGAL's AABB tree: the answers go through the same
+// point-triangle arithmetic as the grid's (closest_point.h), so grid and trees agree to the
+// last bit, and ties go to the smaller triangle index everywhere.
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
-#include <memory>
 #include <vector>
 
 #include "mesh.h"
@@ -19,21 +24,50 @@ struct NearestTriangle {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
 };
 
+// An axis-aligned box.
+struct Box3 {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
+  void extend(const Eigen::Vector3d& p) { lo = lo.cwiseMin(p), hi = hi.cwiseMax(p); }
+  void extend(const Box3& b) { lo = lo.cwiseMin(b.lo), hi = hi.cwiseMax(b.hi); }
+  // Squared distance from p to the box, 0 inside.
+  double squared_distance(const Eigen::Vector3d& p) const {
+    return (lo - p).cwiseMax(p - hi).cwiseMax(0.0).squaredNorm();
+  }
+};
+
+// A bounding-volume hierarchy over one surface's triangles (median splits along the longest
+// axis of the centroids, up to 4 triangles per leaf).
+class TriangleHierarchy {
+ public:
+  TriangleHierarchy(const TriangleMesh& surface, std::int64_t first_index);
+  const Box3& box() const { return nodes_.front().box; }
+  // Replaces `best` by a nearer triangle of this surface (at equal distance, by one of smaller
+  // index), searching only where something nearer than `best` can be.
+  void improve(const Eigen::Vector3d& p, NearestTriangle& best) const;
+
+ private:
+  struct Node {
+    Box3 box;
+    std::int32_t first = 0;  // leaf: first triangle in `corners_`; inner: index of the left child
+    std::int32_t count = 0;  // leaf: its triangles; inner: 0 (the right child follows the left subtree)
+    std::int32_t right = 0;  // inner: index of the right child
+  };
+  std::int32_t build(std::vector<std::int32_t>& order, std::int32_t begin, std::int32_t end,
+                     const std::vector<Eigen::Vector3d>& centroid, const std::vector<Box3>& bounds);
+  std::vector<Node> nodes_;
+  std::vector<std::array<Eigen::Vector3d, 3>> corners_;  // in leaf order
+  std::vector<std::int64_t> index_;                      // global index, in leaf order
+};
+
 class SurfaceTrees {
  public:
-  SurfaceTrees();
-  ~SurfaceTrees();
-  SurfaceTrees(const SurfaceTrees&) = delete;
-  SurfaceTrees& operator=(const SurfaceTrees&) = delete;
-
   void add(const TriangleMesh& surface, std::int64_t first_index);
-  bool empty() const;
+  bool empty() const { return trees_.empty(); }
   // The nearest triangle over every surface added; index -1 when there is none.
   NearestTriangle nearest(const Eigen::Vector3d& p) const;
 
  private:
-  struct Tree;
-  std::vector<std::unique_ptr<Tree>> trees_;
+  std::vector<TriangleHierarchy> trees_;
 };
 
 }  // namespace isolayer::slice
