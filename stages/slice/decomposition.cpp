@@ -1,10 +1,16 @@
 #include "decomposition.h"
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <functional>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "harmonic.h"
@@ -127,50 +133,167 @@ void finish(std::vector<LayerPatch>& patches, int order, double tau_max, double 
   }
 }
 
+// One build of a level: its contour and contour patches (make_level), and its layer patches.
+struct Build {
+  contours::Level level;
+  std::vector<LayerPatch> patches;
+};
+
+Build build_at(const contours::FieldSurface& surface, double delta, double interval, const contours::LayerBelow& below,
+               const harmonic::SolidClipper& solid, const DecompositionOptions& o) {
+  Build b;
+  b.level = contours::make_level(surface, surface.contour(delta + interval), interval, below);
+  b.patches = build_level(b.level, solid, o);
+  return b;
+}
+
+// Builds of the next level's first attempt, started on another core while the current level
+// is still being built and measured, on the guess that the current build will be accepted
+// (it is for 74 of the bunny's 128 builds). A build is a pure function of (δ, Δδ, the layer
+// below), so a guess that comes true gives exactly the build the loop would make; one that
+// does not is dropped, its errors with it (they would never have happened).
+class SpeculativeBuilds {
+ public:
+  ~SpeculativeBuilds() {
+    for (auto& g : guesses_) g->group.wait();
+  }
+  void start(double delta, double interval, std::function<Build()> build) {
+    auto g = std::make_unique<Guess>();
+    g->delta = delta, g->interval = interval;
+    Guess* raw = g.get();
+    raw->group.run([raw, build = std::move(build)] {
+      try {
+        raw->build = build();
+      } catch (...) {
+        raw->error = std::current_exception();
+      }
+    });
+    guesses_.push_back(std::move(g));
+  }
+  // The guessed build for (δ, Δδ) if there is one; guesses from below δ are dropped.
+  std::optional<Build> take(double delta, double interval) {
+    std::optional<Build> out;
+    for (auto& g : guesses_) {
+      if (g->delta != delta || g->interval != interval) continue;
+      g->group.wait();
+      if (g->error) std::rethrow_exception(g->error);
+      out = std::move(g->build);
+    }
+    std::erase_if(guesses_, [&](const std::unique_ptr<Guess>& g) {
+      if (g->delta > delta) return false;
+      g->group.wait();
+      return true;
+    });
+    return out;
+  }
+
+ private:
+  struct Guess {
+    double delta = 0, interval = 0;
+    tbb::task_group group;
+    std::optional<Build> build;
+    std::exception_ptr error;
+  };
+  std::vector<std::unique_ptr<Guess>> guesses_;
+};
+
+// The printed part at the start: S0, the base faces, growing upwards.
+void add_base(PrintedPart& printed, const field::FieldResult& field) {
+  std::vector<int> faces;
+  for (std::size_t f = 0; f < field.base.face_is_base.size(); ++f)
+    if (field.base.face_is_base[f]) faces.push_back(static_cast<int>(f));
+  TriangleMesh base;
+  base.V = field.mesh.V;
+  base.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (std::size_t i = 0; i < faces.size(); ++i) base.F.row(static_cast<Eigen::Index>(i)) = field.mesh.F.row(faces[i]);
+  printed.add_surface(base, Points3(Eigen::RowVector3d::UnitZ().replicate(base.F.rows(), 1)));
+}
+
+// Appends a final level: sub-layer passes and HT, the layers join the printed part.
+void accept(Decomposition& d, PrintedPart& printed, LevelRecord record, Build& b, double layer_thickness, double tau_max) {
+  finish(b.patches, static_cast<int>(d.levels.size()), tau_max, layer_thickness);
+  for (auto& p : b.patches) {
+    if (p.thickness.size() && p.thickness.minCoeff() < 0) ++d.intersections;
+    printed.add_surface(p.mesh, growth_normals(p.mesh, p.growth));
+  }
+  d.levels.push_back(record);
+  for (auto& p : b.patches) d.patches.push_back(std::move(p));
+}
+
+// The planar baseline (Fig. 27): every interval fixed, no Eq. 10 or 11, so every level can
+// be built at once (in parallel) before they are measured one by one.
+Decomposition decompose_planar(const field::FieldResult& field, const harmonic::SolidClipper& solid,
+                               const DecompositionOptions& o) {
+  const Eigen::VectorXd height = field.mesh.V.col(2);  // the surface keeps a reference to it
+  const contours::FieldSurface surface(field.mesh, height, field.normals);
+  std::vector<Build> builds;
+  contours::LayerBelow below = contours::base_layer(field.mesh, field.base.l0.data);
+  for (double delta = 0; delta + o.fixed_interval < surface.delta_max; delta = builds.back().level.delta) {
+    Build b;
+    b.level = contours::make_level(surface, surface.contour(delta + o.fixed_interval), o.fixed_interval, below);
+    below = contours::layer_below(b.level.contour, b.level.patches);
+    builds.push_back(std::move(b));
+  }
+  parallel_each(
+      builds.size(), [&](std::size_t i) { builds[i].patches = build_level(builds[i].level, solid, o); },
+      [&](std::size_t i) { return "planar level " + std::to_string(i); });
+  PrintedPart printed(o.grid);
+  add_base(printed, field);
+  Decomposition d;
+  Progress progress("planar layers", static_cast<long>(builds.size()));
+  for (Build& b : builds) {
+    progress.update(static_cast<long>(d.levels.size()));
+    measure(b.patches, printed);
+    LevelRecord record;
+    record.min_thickness = min_thickness(b.patches);
+    record.intersected = record.min_thickness < 0;
+    record.delta = b.level.delta;
+    record.interval = o.fixed_interval;
+    accept(d, printed, record, b, o.fixed_interval, o.tau_max);
+  }
+  return d;
+}
+
 }  // namespace
 
 Decomposition decompose(const field::FieldResult& field, const harmonic::SolidClipper& solid,
                         const DecompositionOptions& o) {
-  const bool planar = o.fixed_interval > 0;
-  const Eigen::VectorXd height = field.mesh.V.col(2);
-  const contours::FieldSurface surface(field.mesh, planar ? height : field.delta, field.normals);
+  if (o.fixed_interval > 0) return decompose_planar(field, solid, o);
+  const contours::FieldSurface surface(field.mesh, field.delta, field.normals);
   PrintedPart printed(o.grid);
-  {
-    // S0, the base: its faces, growing upwards.
-    std::vector<int> faces;
-    for (std::size_t f = 0; f < field.base.face_is_base.size(); ++f)
-      if (field.base.face_is_base[f]) faces.push_back(static_cast<int>(f));
-    TriangleMesh base;
-    base.V = field.mesh.V;
-    base.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
-    for (std::size_t i = 0; i < faces.size(); ++i) base.F.row(static_cast<Eigen::Index>(i)) = field.mesh.F.row(faces[i]);
-    printed.add_surface(base, Points3(Eigen::RowVector3d::UnitZ().replicate(base.F.rows(), 1)));
-  }
+  add_base(printed, field);
   contours::LayerBelow below = contours::base_layer(field.mesh, field.base.l0.data);
   Decomposition d;
   double delta = 0;
-  Progress progress(planar ? "planar layers" : "curved layers", static_cast<long>(surface.delta_max * 1000));
+  SpeculativeBuilds guesses;
+  const bool speculate = tbb::this_task_arena::max_concurrency() > 1;
+  Progress progress("curved layers", static_cast<long>(surface.delta_max * 1000));
   while (true) {
-    double interval;
-    if (planar) {
-      interval = o.fixed_interval;
-      if (delta + interval >= surface.delta_max) break;
-    } else {
-      const auto step = contours::next_level(surface, delta, below, o.choice);
-      if (!step) break;
-      interval = step->interval;
-    }
+    const auto step = contours::next_level(surface, delta, below, o.choice);
+    if (!step) break;
+    double interval = step->interval;
     LevelRecord record;
-    contours::Level level;
-    std::vector<LayerPatch> patches;
+    Build b;
     bool reached_top = false;
     for (int attempt = 0;; ++attempt) {
-      level = contours::make_level(surface, surface.contour(delta + interval), interval, below);
-      patches = build_level(level, solid, o);
-      measure(patches, printed);
-      record.min_thickness = min_thickness(patches);
+      if (auto guessed = attempt == 0 ? guesses.take(delta, interval) : std::nullopt) {
+        b = std::move(*guessed);
+      } else {
+        b.level = contours::make_level(surface, surface.contour(delta + interval), interval, below);
+        if (speculate) {
+          // The next level's first build, should this one be accepted as it is.
+          auto next_below = std::make_shared<contours::LayerBelow>(contours::layer_below(b.level.contour, b.level.patches));
+          if (const auto next = contours::next_level(surface, b.level.delta, *next_below, o.choice))
+            guesses.start(b.level.delta, next->interval, [&surface, &solid, &o, next_below, d0 = b.level.delta, i0 = next->interval] {
+              return build_at(surface, d0, i0, *next_below, solid, o);
+            });
+        }
+        b.patches = build_level(b.level, solid, o);
+      }
+      measure(b.patches, printed);
+      record.min_thickness = min_thickness(b.patches);
       if (attempt == 0) record.intersected = record.min_thickness < 0;
-      if (planar || record.min_thickness >= o.tau_min || attempt == o.max_rectifications) break;
+      if (record.min_thickness >= o.tau_min || attempt == o.max_rectifications) break;
       // Eq. 11: Δδ' = Δδ · τ_l / τ_min; a layer that dips below what is printed (τ_min <= 0)
       // or nearly touches it grows by at most four times per rebuild.
       const double factor = record.min_thickness > o.tau_min / 4 ? o.tau_min / record.min_thickness : 4.0;
@@ -184,28 +307,21 @@ Decomposition decompose(const field::FieldResult& field, const harmonic::SolidCl
     // A level that cannot be made thick enough before δ_max and is thinner than τ_l
     // everywhere prints nothing new (the field running across a flat top, whose layers lie
     // on the top face itself): the decomposition ends below it.
-    if (reached_top && max_thickness(patches) < o.tau_min) {
+    if (reached_top && max_thickness(b.patches) < o.tau_min) {
       ++d.dropped_top_levels;
       break;
     }
-    if (!planar && record.min_thickness < 0) {
-      for (auto& p : patches)
+    if (record.min_thickness < 0) {
+      for (auto& p : b.patches)
         if (const std::size_t removed = trim_inside_printed(p)) ++d.trimmed_patches, d.trimmed_faces += removed;
-      patches.erase(std::remove_if(patches.begin(), patches.end(), [](const LayerPatch& p) { return p.mesh.F.rows() == 0; }),
-                    patches.end());
-      record.min_thickness = min_thickness(patches);
+      std::erase_if(b.patches, [](const LayerPatch& p) { return p.mesh.F.rows() == 0; });
+      record.min_thickness = min_thickness(b.patches);
     }
-    record.delta = level.delta;
+    record.delta = b.level.delta;
     record.interval = interval;
-    finish(patches, static_cast<int>(d.levels.size()), o.tau_max, planar ? interval : level.mean_thickness);
-    for (auto& p : patches) {
-      if (p.thickness.size() && p.thickness.minCoeff() < 0) ++d.intersections;
-      printed.add_surface(p.mesh, growth_normals(p.mesh, p.growth));
-    }
-    d.levels.push_back(record);
-    below = contours::layer_below(level.contour, level.patches);
-    delta = level.delta;
-    for (auto& p : patches) d.patches.push_back(std::move(p));
+    below = contours::layer_below(b.level.contour, b.level.patches);
+    delta = b.level.delta;
+    accept(d, printed, record, b, b.level.mean_thickness, o.tau_max);
     progress.update(static_cast<long>(delta * 1000));
   }
   return d;
