@@ -1,7 +1,7 @@
 # The harmonic stage: algorithm library (also called by slice), artefact I/O, thin main.
 add_library(isolayer_harmonic STATIC harmonic.cpp clip_to_solid.cpp harmonic_params.cpp)
 target_include_directories(isolayer_harmonic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(isolayer_harmonic PUBLIC isolayer_common isolayer_fill PRIVATE isolayer_meshio)
+target_link_libraries(isolayer_harmonic PUBLIC isolayer_common isolayer_fill PRIVATE isolayer_meshio TBB::tbb)
 
 add_library(isolayer_harmonic_io STATIC harmonic_io.cpp)
 target_link_libraries(isolayer_harmonic_io PUBLIC isolayer_harmonic PRIVATE nlohmann_json::nlohmann_json)

@@ -4,6 +4,11 @@
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Side_of_triangle_mesh.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <functional>
 
 #include "cgal_surface.h"
 
@@ -33,10 +38,16 @@ SolidClipper::~SolidClipper() = default;
 
 std::size_t SolidClipper::outside_vertices(const TriangleMesh& layer, const std::vector<bool>& on_boundary,
                                           double tolerance) const {
-  std::size_t count = 0;
-  for (Eigen::Index v = 0; v < layer.V.rows(); ++v)
-    if (!on_boundary[static_cast<std::size_t>(v)] && outside(layer.V.row(v), tolerance)) ++count;
-  return count;
+  // Each vertex is an independent ray and distance query (the tree is built up front, so the
+  // queries are thread-safe); a count does not depend on the order.
+  return tbb::parallel_reduce(
+      tbb::blocked_range<Eigen::Index>(0, layer.V.rows()), std::size_t{0},
+      [&](const tbb::blocked_range<Eigen::Index>& r, std::size_t count) {
+        for (Eigen::Index v = r.begin(); v != r.end(); ++v)
+          if (!on_boundary[static_cast<std::size_t>(v)] && outside(layer.V.row(v), tolerance)) ++count;
+        return count;
+      },
+      std::plus<>());
 }
 
 bool SolidClipper::outside(const Eigen::RowVector3d& q, double tolerance) const {
@@ -50,13 +61,16 @@ TriangleMesh SolidClipper::clipped(const TriangleMesh& layer, double tolerance) 
   // as fine as the layer mesh (an exact cut along the part's surface would need a
   // corefinement of the open layer with the part; CGAL 5.5's clip kept the wrong side of
   // layers whose boundary lies on the clipper, so it is not used).
-  std::vector<int> kept_faces;
-  for (Eigen::Index f = 0; f < layer.F.rows(); ++f) {
+  std::vector<char> keep(static_cast<std::size_t>(layer.F.rows()), 0);
+  tbb::parallel_for(Eigen::Index{0}, layer.F.rows(), [&](Eigen::Index f) {
     const Eigen::RowVector3d c = (layer.V.row(layer.F(f, 0)) + layer.V.row(layer.F(f, 1)) + layer.V.row(layer.F(f, 2))) / 3.0;
-    bool keep = !outside(c, tolerance);
-    for (int k = 0; k < 3 && keep; ++k) keep = !outside(layer.V.row(layer.F(f, k)), tolerance);
-    if (keep) kept_faces.push_back(static_cast<int>(f));
-  }
+    bool inside = !outside(c, tolerance);
+    for (int k = 0; k < 3 && inside; ++k) inside = !outside(layer.V.row(layer.F(f, k)), tolerance);
+    keep[static_cast<std::size_t>(f)] = inside;
+  });
+  std::vector<int> kept_faces;
+  for (Eigen::Index f = 0; f < layer.F.rows(); ++f)
+    if (keep[static_cast<std::size_t>(f)]) kept_faces.push_back(static_cast<int>(f));
   std::vector<int> new_index(static_cast<std::size_t>(layer.V.rows()), -1);
   TriangleMesh out;
   out.F.resize(static_cast<Eigen::Index>(kept_faces.size()), 3);
