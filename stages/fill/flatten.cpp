@@ -1,6 +1,10 @@
 #include "flatten.h"
 
+#include "segment_grid.h"
+
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -46,24 +50,40 @@ bool is_valid_polygon(const PolygonWithHoles& poly) {
     const double a = signed_area(poly.loops[l]);
     if (l == 0 ? !(a > 0) : !(a < 0)) return false;
   }
-  // Every pair of non-adjacent edges, within and across loops (loops are small: O(n²) is cheap
-  // next to the triangulation).
+  // Every pair of non-adjacent edges that come near each other, within and across loops
+  // (bucketed in a grid of about an edge's length, at most 256 cells a side, so the check
+  // stays about linear in the edges).
   struct Edge {
     Eigen::Vector2d a, b;
     std::size_t loop;
     Eigen::Index i, n;
   };
   std::vector<Edge> edges;
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  double length = 0;
   for (std::size_t l = 0; l < poly.loops.size(); ++l) {
     const Points2& p = poly.loops[l];
-    for (Eigen::Index i = 0; i < p.rows(); ++i) edges.push_back({p.row(i), p.row((i + 1) % p.rows()), l, i, p.rows()});
+    for (Eigen::Index i = 0; i < p.rows(); ++i) {
+      edges.push_back({p.row(i), p.row((i + 1) % p.rows()), l, i, p.rows()});
+      lo = lo.cwiseMin(edges.back().a), hi = hi.cwiseMax(edges.back().a);
+      length += (edges.back().b - edges.back().a).norm();
+    }
   }
-  for (std::size_t x = 0; x < edges.size(); ++x)
-    for (std::size_t y = x + 1; y < edges.size(); ++y) {
-      const Edge &e = edges[x], &f = edges[y];
+  if (!lo.allFinite() || !hi.allFinite()) return false;
+  const double extent = (hi - lo).maxCoeff();
+  const double cell = std::max({length / static_cast<double>(edges.size()), extent / 256, 1e-12});
+  planar::SegmentGrid grid(lo, hi, cell);
+  for (std::size_t x = 0; x < edges.size(); ++x) grid.insert(static_cast<int>(x), edges[x].a, edges[x].b);
+  for (std::size_t x = 0; x < edges.size(); ++x) {
+    const Edge& e = edges[x];
+    for (const int other : grid.near(e.a.cwiseMin(e.b), e.a.cwiseMax(e.b))) {
+      const std::size_t y = static_cast<std::size_t>(other);
+      if (y <= x) continue;
+      const Edge& f = edges[y];
       if (e.loop == f.loop && (f.i == (e.i + 1) % e.n || e.i == (f.i + 1) % f.n)) continue;  // neighbours share a point
       if (segments_meet(e.a, e.b, f.a, f.b)) return false;
     }
+  }
   for (std::size_t h = 1; h < poly.loops.size(); ++h) {
     const Eigen::Vector2d p = poly.loops[h].row(0);
     if (!point_inside(poly.loops[0], p)) return false;

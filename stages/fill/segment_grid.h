@@ -6,6 +6,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "planar_predicates.h"
+
 namespace isolayer::fill::planar {
 
 // Segments bucketed in a uniform grid of square cells, so that a step's checks look only
