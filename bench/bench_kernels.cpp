@@ -45,7 +45,9 @@ void thickness_queries(benchmark::State& state) {
   TriangleMesh layer = test::disk(30, static_cast<int>(state.range(0)));
   for (Eigen::Index v = 0; v < layer.V.rows(); ++v)
     layer.V(v, 2) = 0.8 * std::sin(layer.V(v, 0) / 3) * std::cos(layer.V(v, 1) / 4);
-  slice::PrintedPart part({0.6, 2.0});
+  // range(1): 1 = the OpenVDB grid's closest-triangle indices, 0 = the surface trees alone
+  // (the slice stage's default); both exact.
+  slice::PrintedPart part({0.6, 2.0, state.range(1) != 0});
   part.add_surface(layer, face_normals(layer));
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> xy(-25, 25), h(0.3, 1.5);
@@ -86,7 +88,7 @@ void ring_extraction(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(geodesic_solve)->Unit(benchmark::kMillisecond);
-BENCHMARK(thickness_queries)->Arg(30)->Arg(120)->Unit(benchmark::kMicrosecond);
+BENCHMARK(thickness_queries)->ArgsProduct({{30, 120}, {1, 0}})->ArgNames({"rings", "grid"})->Unit(benchmark::kMicrosecond);
 BENCHMARK(harmonic_solve)->Unit(benchmark::kMillisecond);
 BENCHMARK(ring_extraction)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

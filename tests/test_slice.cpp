@@ -101,6 +101,35 @@ TEST(Slice, LayerDippingIntoPrintedMaterialIsRectified) {
   for (const auto& p : d.patches) EXPECT_GE(p.thickness.minCoeff(), 0.0);
 }
 
+// The two ways of answering thickness queries (the OpenVDB grid's closest-triangle indices
+// with the trees beyond its band, or the per-surface trees alone) are both exact and go
+// through the same point-triangle arithmetic, so the whole decomposition must come out the
+// same to the last bit, rectifications, trimmed layers and all (the mushroom has both).
+TEST(Slice, GridAndTreesGiveTheSameDecomposition) {
+  const LoadedMesh demo = read_solid(std::filesystem::path(ISOLAYER_SOURCE_DIR) / "data/demo/mushroom.stl");
+  const auto f = field::compute_field(demo.mesh, field::FieldOptions{}, "demo");
+  const harmonic::SolidClipper solid(f.mesh);
+  auto with_grid = options(0.3), trees_only = options(0.3);
+  with_grid.grid.use_grid = true;
+  trees_only.grid.use_grid = false;
+  const auto a = slice::decompose(f, solid, with_grid), b = slice::decompose(f, solid, trees_only);
+  ASSERT_EQ(a.levels.size(), b.levels.size());
+  ASSERT_EQ(a.patches.size(), b.patches.size());
+  int rectified = 0;
+  for (std::size_t i = 0; i < a.levels.size(); ++i) {
+    EXPECT_EQ(a.levels[i].delta, b.levels[i].delta);
+    EXPECT_EQ(a.levels[i].rectifications, b.levels[i].rectifications);
+    rectified += a.levels[i].rectifications;
+  }
+  EXPECT_GE(rectified, 1);
+  for (std::size_t k = 0; k < a.patches.size(); ++k) {
+    EXPECT_EQ(a.patches[k].mesh.V, b.patches[k].mesh.V);
+    EXPECT_EQ(a.patches[k].thickness, b.patches[k].thickness);
+    EXPECT_EQ(a.patches[k].support, b.patches[k].support);
+  }
+  EXPECT_EQ(a.trimmed_faces, b.trimmed_faces);
+}
+
 // The paper's claim on real parts (Fig. 27): curved layers keep HT below the threshold far
 // more often than planar layers with as many layers, with no intersecting layers.
 class SliceOnModels : public ::testing::TestWithParam<const char*> {};

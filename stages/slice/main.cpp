@@ -23,9 +23,9 @@ std::vector<ParamSpec> slice_params() {
       optional_number_param("band_mm", 0.0, 100.0, "mm",
                             "thickness grid band: distances are exact up to it (default: 4 process.tau0_mm)", true),
       bool_param("planar_baseline", true, "also slice with planar layers for the HT comparison (Fig. 27)"),
-      choice_param("thickness_queries", "grid", {"grid", "trees"},
-                   "what answers the thickness queries: the OpenVDB grid with closest-triangle indices (AABB trees "
-                   "beyond its band), or the per-surface AABB trees alone; both are exact"),
+      choice_param("thickness_queries", "trees", {"trees", "grid"},
+                   "what answers the thickness queries: the per-surface AABB trees alone, or the OpenVDB grid with "
+                   "closest-triangle indices first (trees beyond its band); both exact, the trees about 2.5 times faster"),
   };
 }
 
