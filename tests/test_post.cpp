@@ -19,6 +19,7 @@
 #include "printer_files.h"
 #include "report.h"
 #include "runner.h"
+#include "shapes.h"
 #include "travel.h"
 
 using namespace isolayer;
@@ -366,6 +367,180 @@ TEST(Travel, PatchesOfOnePrintPositionGoNearestFirst) {
   for (const auto& m : plan.moves)
     if (m.kind == Move::Kind::Layer) order.push_back(m.layer.patch);
   EXPECT_EQ(order, (std::vector<int>{0, 2, 1}));
+}
+
+// ---- travels that need the search through free space ----
+
+namespace {
+
+// Exact distance from p to the triangle abc (closest point by Voronoi region, Ericson 5.1.5).
+double triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return (p - a).norm();
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return (p - b).norm();
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + ab * (d1 / (d1 - d3)))).norm();
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return (p - c).norm();
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + ac * (d2 / (d2 - d6)))).norm();
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return (p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))))).norm();
+  const double denom = 1 / (va + vb + vc);
+  return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
+}
+
+// Brute force over every triangle of `meshes` and the bed plane z = 0.
+double distance_to(const std::vector<TriangleMesh>& meshes, const Vec3& q) {
+  double best = q.z();
+  for (const auto& m : meshes)
+    for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+      best = std::min(best, triangle_distance(q, m.V.row(m.F(f, 0)), m.V.row(m.F(f, 1)), m.V.row(m.F(f, 2))));
+  return best;
+}
+
+TriangleMesh wall_x0(double y0, double y1, double z1) {
+  TriangleMesh m;
+  m.V.resize(4, 3);
+  m.V << 0, y0, 0, 0, y1, 0, 0, y1, z1, 0, y0, z1;
+  m.F.resize(2, 3);
+  m.F << 0, 1, 2, 0, 2, 3;
+  return m;
+}
+
+// The runs of consecutive travel moves, each from its first waypoint to the next stroke's start.
+std::vector<std::vector<Move>> travel_runs(const std::vector<Move>& moves) {
+  std::vector<std::vector<Move>> runs;
+  for (std::size_t i = 0; i < moves.size(); ++i) {
+    if (moves[i].kind != Move::Kind::Travel) continue;
+    if (i == 0 || moves[i - 1].kind != Move::Kind::Travel) runs.emplace_back();
+    runs.back().push_back(moves[i]);
+  }
+  return runs;
+}
+
+// Pockets under a printed roof (z = 10) either side of a printed wall (x = 0) that reaches up
+// to it: from the roof's top into the pocket x < 0, and from there into x > 0, no lift along
+// the vertical axes and no route over the top is clear; the way is around the wall's end.
+struct Pockets {
+  std::vector<TriangleMesh> patches = {test::combined(rectangle(-10, 10, -10, 10, 10), wall_x0(-10, 10, 10)),
+                                       rectangle(-8, 8, -4, 4, 0.5)};
+  path::Toolpath toolpath;
+  Pockets() {
+    const std::vector<Vec3> up = {Vec3::UnitZ(), Vec3::UnitZ()};
+    path::Pass roof;
+    roof.strokes = {stroke({Vec3(-4, 0, 10), Vec3(4, 0, 10)}, up)};
+    path::Pass floor;
+    floor.order = 1;
+    floor.patch = 1;
+    floor.strokes = {stroke({Vec3(-5, -2, 0.5), Vec3(-5, 2, 0.5)}, up), stroke({Vec3(5, 2, 0.5), Vec3(5, -2, 0.5)}, up)};
+    toolpath.passes = {roof, floor};
+  }
+};
+
+}  // namespace
+
+TEST(Travel, ASubLayerPassIsCheckedAgainstItsStrandsNotTheLayerAboveIt) {
+  // A layer 3 mm thick printed in two passes (Fig. 18): the lift from the first pass at z = 1.5
+  // to 3.5 comes within 0.5 mm of the layer's top, which is not printed yet; its own strands
+  // (the ribbons through the tips) are 2 mm below.
+  path::Toolpath tp;
+  for (int j : {1, 2}) {
+    path::Pass p;
+    p.pass = j;
+    p.pass_count = 2;
+    const double z = 1.5 * j;
+    p.strokes = {stroke({Vec3(0, 0, z), Vec3(5, 0, z)}, {Vec3::UnitZ(), Vec3::UnitZ()}),
+                 stroke({Vec3(5, 3, z), Vec3(0, 3, z)}, {Vec3::UnitZ(), Vec3::UnitZ()})};
+    tp.passes.push_back(p);
+  }
+  const MovePlan plan = plan_moves(tp, {rectangle(-1, 6, -1, 4, 3)}, TravelOptions{});
+  EXPECT_EQ(plan.stats.travels, 4u);
+  EXPECT_EQ(plan.stats.lifted_higher + plan.stats.over_the_top + plan.stats.searched, 0u);
+  EXPECT_EQ(plan.stats.unresolved, 0u);
+}
+
+TEST(TravelSearch, RoutesAroundAWallUnderARoofKeepingTheClearance) {
+  const Pockets pockets;
+  const TravelOptions o;
+  const MovePlan plan = plan_moves(pockets.toolpath, pockets.patches, o);
+  EXPECT_EQ(plan.stats.searched, 2u);
+  EXPECT_EQ(plan.stats.unresolved, 0u);
+  EXPECT_TRUE(plan.stats.unresolved_travels.empty());
+  const auto runs = travel_runs(plan.moves);
+  ASSERT_EQ(runs.size(), 4u);  // into the first stroke, the two searched travels, the last lift
+  for (std::size_t r = 1; r <= 2; ++r) {
+    const auto& run = runs[r];
+    ASSERT_GE(run.size(), 4u) << "a searched route has waypoints beside the lifts";
+    // The axis turns only between the ends: the strokes' axes at the first and last waypoint.
+    EXPECT_TRUE(run.front().axis.isApprox(Vec3::UnitZ()));
+    EXPECT_TRUE(run[run.size() - 2].axis.isApprox(Vec3::UnitZ()));
+    // Every checked segment (between the first and the last waypoint) keeps the clearance at
+    // its sampled points, and, between samples, within half a sample spacing of it.
+    bool around = false;
+    for (std::size_t i = 1; i + 1 < run.size(); ++i) {
+      const Vec3 a = run[i - 1].tip, b = run[i].tip;
+      const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / o.sample_mm)));
+      for (int k = 0; k <= n; ++k) {
+        const Vec3 q = a + (b - a) * (static_cast<double>(k) / n);
+        EXPECT_GE(distance_to(pockets.patches, q), o.clearance_mm - 1e-9) << "at " << q.transpose();
+      }
+      for (int k = 0; k <= 400; ++k) {
+        const Vec3 q = a + (b - a) * (k / 400.0);
+        EXPECT_GE(distance_to(pockets.patches, q), o.clearance_mm - o.sample_mm / 2) << "at " << q.transpose();
+      }
+      around = around || std::abs(b.y()) > 10 + o.clearance_mm - 1e-9 || std::abs(b.x()) > 10 + o.clearance_mm - 1e-9;
+    }
+    EXPECT_TRUE(around) << "travel " << r << " passes the roof's edge";
+  }
+}
+
+TEST(TravelSearch, SameRoutesEveryTime) {
+  const Pockets pockets;
+  const MovePlan a = plan_moves(pockets.toolpath, pockets.patches, TravelOptions{});
+  const MovePlan b = plan_moves(pockets.toolpath, pockets.patches, TravelOptions{});
+  ASSERT_EQ(a.moves.size(), b.moves.size());
+  for (std::size_t i = 0; i < a.moves.size(); ++i) {
+    EXPECT_EQ(a.moves[i].tip, b.moves[i].tip) << i;
+    EXPECT_EQ(a.moves[i].axis, b.moves[i].axis) << i;
+  }
+  EXPECT_EQ(a.stats.search_expanded, b.stats.search_expanded);
+}
+
+TEST(TravelSearch, AnEnclosedStrokeIsReportedUnresolvedNotRouted) {
+  // A closed printed box over the second stroke of the floor: no route reaches it.
+  const std::vector<TriangleMesh> patches = {test::box(2, -4, 0, 8, 4, 6), rectangle(-8, 8, -4, 4, 0.5)};
+  const std::vector<Vec3> up = {Vec3::UnitZ(), Vec3::UnitZ()};
+  path::Pass lid;
+  lid.strokes = {stroke({Vec3(3, 0, 6), Vec3(7, 0, 6)}, up)};
+  path::Pass floor;
+  floor.order = 1;
+  floor.patch = 1;
+  floor.strokes = {stroke({Vec3(-5, -2, 0.5), Vec3(-5, 2, 0.5)}, up), stroke({Vec3(5, 2, 0.5), Vec3(5, -2, 0.5)}, up)};
+  path::Toolpath tp;
+  tp.passes = {lid, floor};
+  const MovePlan plan = plan_moves(tp, patches, TravelOptions{});
+  EXPECT_EQ(plan.stats.unresolved, 1u);
+  ASSERT_EQ(plan.stats.unresolved_travels.size(), 1u);
+  const UnresolvedTravel& u = plan.stats.unresolved_travels[0];
+  EXPECT_EQ(u.travel, 2u);  // 0: to the lid, 1: to the first floor stroke, 2: into the box
+  EXPECT_EQ(u.layer.patch, 1);
+  EXPECT_TRUE(u.from.isApprox(Vec3(-5, 2, 0.5)));
+  EXPECT_TRUE(u.to.isApprox(Vec3(5, 2, 0.5)));
+  EXPECT_GT(plan.stats.search_expanded, 0u);
+}
+
+TEST(TravelSearch, ABudgetTooSmallCountsTheTravelUnresolved) {
+  const Pockets pockets;
+  TravelOptions o;
+  o.search.max_expanded = 1;
+  const MovePlan plan = plan_moves(pockets.toolpath, pockets.patches, o);
+  EXPECT_EQ(plan.stats.searched, 0u);
+  EXPECT_EQ(plan.stats.unresolved, 2u);
 }
 
 // ---- machine G-code ----

@@ -1,6 +1,6 @@
 # The post stage: G*-code, travels, tilting-rotary table kinematics and machine G-code
 # (algorithm library), its artefact I/O and the thin main.
-add_library(isolayer_post STATIC gstar_code.cpp travel.cpp kinematics.cpp machine_gcode.cpp post_params.cpp printer_files.cpp)
+add_library(isolayer_post STATIC gstar_code.cpp travel.cpp travel_search.cpp kinematics.cpp machine_gcode.cpp post_params.cpp printer_files.cpp)
 target_include_directories(isolayer_post PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/stages/path)
 target_link_libraries(isolayer_post PUBLIC isolayer_common isolayer_slice)
 

@@ -1,5 +1,6 @@
 // isolayer-post path.h5 slice.h5 -o post.h5: the G*-code of Section 3 (print.gcode), the
 // machine G-code for a tilting-rotary table (print.<kinematics>.gcode) and the report figures.
+#include <algorithm>
 #include <sstream>
 
 #include "log.h"
@@ -25,16 +26,33 @@ std::vector<std::string> header_lines(const StageContext& ctx) {
   return lines;
 }
 
+// Travels without a clear route go over the top regardless: said loudly, naming them (all of
+// them are in the report's gcode.travel.unresolved_travels).
+void warn_unresolved(const post::TravelStats& t) {
+  if (t.unresolved == 0) return;
+  std::string which;
+  for (std::size_t i = 0; i < std::min<std::size_t>(t.unresolved_travels.size(), 5); ++i) {
+    const auto& u = t.unresolved_travels[i];
+    std::ostringstream at;
+    at << (i ? ", " : "") << "travel " << u.travel << " into patch " << u.layer.patch << " pass " << u.layer.pass
+       << " from (" << u.from.transpose() << ") to (" << u.to.transpose() << ")";
+    which += at.str();
+  }
+  if (t.unresolved_travels.size() > 5) which += ", ...";
+  log_line("warning: " + std::to_string(t.unresolved) + " travels found no route clear of the printed part: " + which);
+}
+
 void run(const StageContext& ctx) {
-  const post::PostOptions o = post::options_from(ctx.params);
+  post::PostOptions o = post::options_from(ctx.params);
+  o.travel.bead_width = ctx.process.number("step_over_mm");  // the strands of sub-layer passes
   const path::Toolpath toolpath = path::read_toolpath(ctx.inputs.at(0));
   const slice::SliceLayers layers = slice::read_slice_layers(ctx.inputs.at(1));
   const post::PrinterFiles files = post::make_printer_files(toolpath, layers.meshes, o, header_lines(ctx));
   log_line(std::to_string(files.gstar_lines) + " G*-code lines, " + std::to_string(files.travel.travels) + " travels (" +
            std::to_string(files.travel.lifted_higher) + " lifted higher, " + std::to_string(files.travel.over_the_top) +
-           " over the top)" + (files.machine ? ", " + std::to_string(files.machine->lines) + " machine lines" : ""));
-  if (files.travel.unresolved > 0)
-    log_line("warning: " + std::to_string(files.travel.unresolved) + " travels found no route clear of the printed part");
+           " over the top, " + std::to_string(files.travel.searched) + " searched)" +
+           (files.machine ? ", " + std::to_string(files.machine->lines) + " machine lines" : ""));
+  warn_unresolved(files.travel);
   post::write_post(ctx.output, files, o.kinematics, ctx.process.number("filament_diameter_mm"), ctx.provenance());
 }
 

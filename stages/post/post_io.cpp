@@ -24,8 +24,24 @@ void write_text_atomically(const std::filesystem::path& path, const std::string&
 }
 
 nlohmann::json travel_json(const TravelStats& t) {
-  return {{"count", t.travels},         {"length_mm", t.travel_length_mm}, {"lifted_higher", t.lifted_higher},
-          {"over_the_top", t.over_the_top}, {"unresolved", t.unresolved}, {"max_lift_mm", t.max_lift_mm}};
+  // Which travels found no clear route: where they leave and arrive, and the pass they lead into.
+  nlohmann::json unresolved = nlohmann::json::array();
+  for (const auto& u : t.unresolved_travels)
+    unresolved.push_back({{"travel", u.travel},
+                          {"order", u.layer.order},
+                          {"patch", u.layer.patch},
+                          {"pass", u.layer.pass},
+                          {"from_mm", {u.from.x(), u.from.y(), u.from.z()}},
+                          {"to_mm", {u.to.x(), u.to.y(), u.to.z()}}});
+  return {{"count", t.travels},
+          {"length_mm", t.travel_length_mm},
+          {"lifted_higher", t.lifted_higher},
+          {"over_the_top", t.over_the_top},
+          {"searched", t.searched},
+          {"search_expanded_nodes", t.search_expanded},
+          {"unresolved", t.unresolved},
+          {"unresolved_travels", unresolved},
+          {"max_lift_mm", t.max_lift_mm}};
 }
 
 nlohmann::json machine_json(const PrinterFiles& f, const std::string& kinematics) {

@@ -65,6 +65,11 @@ std::vector<ParamSpec> param_specs() {
                    "what answers the travel checks: the printed part's per-surface AABB trees, or its distance grid "
                    "as well (the same exact distances; the grid costs a narrow band per patch)"),
       number_param("travel_voxel_mm", 1.0, 0, 10, "mm", "voxel of the travel-check distance grid (travel_queries = grid)", true),
+      number_param("travel_search_mm", 1.0, 0, 10, "mm",
+                   "lattice spacing of the search through free space for travels no lift and not the route over the top clears",
+                   true),
+      integer_param("travel_search_max_nodes", 200000, 1, 100000000,
+                    "lattice nodes a travel's search expands before the travel counts as unresolved"),
       number_param("nozzle_temp_c", 210, 0, 500, "°C", "nozzle temperature"),
       number_param("bed_temp_c", 60, 0, 200, "°C", "bed temperature (0: no bed heating)"),
       number_param("fan_percent", 100, 0, 100, "%", "part cooling fan from the second print position on"),
@@ -101,6 +106,8 @@ PostOptions options_from(const Params& p) {
   t.voxel_mm = p.number("travel_voxel_mm");
   t.use_grid = p.choice("travel_queries") == "grid";
   t.sample_mm = std::min(t.voxel_mm, t.clearance_mm) / 2;
+  t.search.spacing_mm = p.number("travel_search_mm");
+  t.search.max_expanded = static_cast<std::size_t>(p.integer("travel_search_max_nodes"));
   if (t.max_lift_mm < t.lift_mm) throw InputError("post.max_lift_mm must not be below post.lift_mm");
   o.travel_feed = p.number("travel_feed_mm_min");
   GStarSetup& s = o.setup;

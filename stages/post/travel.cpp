@@ -6,6 +6,8 @@
 #include <map>
 #include <optional>
 
+#include <Eigen/Geometry>
+
 #include "error.h"
 #include "mesh_geometry.h"
 #include "printed_part.h"
@@ -14,6 +16,7 @@ namespace isolayer::post {
 namespace {
 
 using Vec3 = Eigen::Vector3d;
+constexpr double kPi = 3.14159265358979323846;
 
 // The passes of one layer patch, printed one after the other (Fig. 18's sub-layers).
 struct PatchGroup {
@@ -66,10 +69,42 @@ Points3 growth_normals(const TriangleMesh& mesh, const PatchGroup& g) {
   return n;
 }
 
+// What a sub-layer pass j < n of a patch prints (Fig. 18), as a surface: along every stroke a
+// ribbon a bead wide, across the stroke and perpendicular to the nozzle axis, through the tips
+// (the top of the strands). The patch itself is the top of the last pass, and of the layer.
+TriangleMesh strand_surface(const path::Pass& pass, double bead_width) {
+  std::vector<Vec3> vertices;
+  std::vector<Eigen::Vector3i> faces;
+  for (const auto& s : pass.strokes) {
+    if (s.size() < 2) continue;
+    const int first = static_cast<int>(vertices.size());
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const Vec3 tangent = s.positions[std::min(i + 1, s.size() - 1)] - s.positions[i > 0 ? i - 1 : 0];
+      Vec3 side = s.axes[i].cross(tangent);
+      if (side.norm() < 1e-12) side = s.axes[i].unitOrthogonal();
+      side = side.normalized() * (bead_width / 2);
+      vertices.push_back(s.positions[i] + side);
+      vertices.push_back(s.positions[i] - side);
+    }
+    for (int i = 0; i + 1 < static_cast<int>(s.size()); ++i) {
+      const int l = first + 2 * i, r = l + 1;
+      faces.emplace_back(l, r, r + 2);
+      faces.emplace_back(l, r + 2, l + 2);
+    }
+  }
+  TriangleMesh m;
+  m.V.resize(static_cast<Eigen::Index>(vertices.size()), 3);
+  for (std::size_t v = 0; v < vertices.size(); ++v) m.V.row(static_cast<Eigen::Index>(v)) = vertices[v].transpose();
+  m.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (std::size_t f = 0; f < faces.size(); ++f) m.F.row(static_cast<Eigen::Index>(f)) = faces[f].transpose();
+  return m;
+}
+
 class Planner {
  public:
   Planner(const TravelOptions& o, const std::vector<TriangleMesh>& meshes, const path::Toolpath& tp)
-      : o_(o), meshes_(meshes), grid_(grid_options(o)) {
+      : o_(o), meshes_(meshes), grid_(grid_options(o)),
+        space_{[this](const Vec3& p) { return distance(p); }, o.clearance_mm, o.sample_mm} {
     add_base(tp);
   }
 
@@ -149,30 +184,42 @@ class Planner {
     push(Move::Kind::Retract, here_ ? here_->tip : Vec3::Zero(), here_ ? here_->axis : Vec3::UnitZ(), o_.retract_feed);
   }
 
-  void print_group(const PatchGroup& g) {
-    // The patch joins the grid before its first stroke: transits then keep clear of the strokes
-    // of this layer already printed as well (and, conservatively, of those still to come).
+  // A pass's surface joins the grid once the nozzle has come to its first stroke: later transits
+  // keep clear of the strokes of this pass already printed as well (and, conservatively, of
+  // those still to come); the travel into the pass only of what was printed before it.
+  // A sub-layer pass j < n adds its strands, not the patch, whose material is not there yet
+  // (lifts and transits from a sub-layer may pass where the rest of the layer will be).
+  void add_pass_surface(const PatchGroup& g, const path::Pass& pass) {
     const TriangleMesh& mesh = meshes_[static_cast<std::size_t>(g.patch)];
-    if (mesh.F.rows() > 0) {
-      grid_.add_surface(mesh, growth_normals(mesh, g));
-      top_ = std::max(top_, mesh.V.col(2).maxCoeff());
-    }
+    const TriangleMesh surface = pass.pass < pass.pass_count ? strand_surface(pass, o_.bead_width) : mesh;
+    if (surface.F.rows() == 0) return;
+    grid_.add_surface(surface, growth_normals(surface, g));
+    top_ = std::max(top_, surface.V.col(2).maxCoeff());
+    for (Eigen::Index v = 0; v < surface.V.rows(); ++v) printed_box_.extend(Vec3(surface.V.row(v)));
+  }
+
+  void print_group(const PatchGroup& g) {
     for (const auto* pass : g.passes) {
       Move mark;
       mark.kind = Move::Kind::Layer;
       if (here_) mark.tip = here_->tip, mark.axis = here_->axis;
       mark.e = e_;
       mark.layer = {pass->order, pass->delta, pass->patch, pass->pass, pass->pass_count};
+      layer_ = mark.layer;
       plan_.moves.push_back(mark);
-      for (const auto& s : pass->strokes)
-        if (s.size() >= 2) print_stroke(s);
+      bool joined = false;
+      for (const auto& s : pass->strokes) {
+        if (s.size() < 2) continue;
+        set_retracted(true);
+        travel_to(s.positions.front(), s.axes.front().normalized());
+        set_retracted(false);
+        if (!joined) add_pass_surface(g, *pass), joined = true;
+        print_stroke(s);
+      }
     }
   }
 
   void print_stroke(const path::Stroke& s) {
-    set_retracted(true);
-    travel_to(s.positions.front(), s.axes.front().normalized());
-    set_retracted(false);
     for (std::size_t i = 1; i < s.size(); ++i) {
       e_ += s.extrusion[i];
       plan_.stats.print_length_mm += (s.positions[i] - s.positions[i - 1]).norm();
@@ -182,17 +229,13 @@ class Planner {
     ++plan_.stats.strokes;
   }
 
-  // Every sampled point of the segment at least the clearance from printed material.
-  bool clear(const Vec3& a, const Vec3& b) const {
-    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / o_.sample_mm)));
-    for (int i = 0; i <= n; ++i) {
-      const slice::Thickness t = grid_.exact_distance(a + (b - a) * (static_cast<double>(i) / n));
-      // Unsigned: the printed region is filled by layers less than two clearances apart, so
-      // a segment through it comes within the clearance of one of them; the side of a far
-      // open surface says nothing about being inside.
-      if (t.found && std::abs(t.distance) < o_.clearance_mm) return false;
-    }
-    return true;
+  // The unsigned distance to printed material; infinity while nothing is printed.
+  double distance(const Vec3& p) const {
+    const slice::Thickness t = grid_.exact_distance(p);
+    // Unsigned: the printed region is filled by layers less than two clearances apart, so
+    // a segment through it comes within the clearance of one of them; the side of a far
+    // open surface says nothing about being inside.
+    return t.found ? std::abs(t.distance) : std::numeric_limits<double>::infinity();
   }
 
   struct Waypoint {
@@ -202,28 +245,104 @@ class Planner {
 
   bool clear_route(const Route& route) const {
     for (std::size_t i = 1; i < route.size(); ++i)
-      if (!clear(route[i - 1].tip, route[i].tip)) return false;
+      if (!space_.clear(route[i - 1].tip, route[i].tip)) return false;
     return true;
   }
 
   // The waypoints from the lifted end of the last stroke to the lifted start of the next; the
-  // axis turns on the way across, never while lifting or coming down.
+  // axis turns on the way across, never while lifting or coming down. By convention the lift
+  // (and the descent) up to lift_mm is not checked: it leaves the strand just printed (or
+  // comes down onto the one to be printed), whose own material is closer than the clearance
+  // there (a searched route's short escape from a stroke end likewise, see escape). Beyond
+  // lift_mm a lift is checked like the rest. First the cheap routes that serve almost every
+  // travel and keep the G*-code simple, then the search through free space.
   Route transit(const Here& a, const Here& b) {
-    for (double h = o_.lift_mm; h <= o_.max_lift_mm * (1 + 1e-9); h *= 2) {
-      const Route route = {{a.tip + h * a.axis, a.axis}, {b.tip + h * b.axis, b.axis}};
-      if (clear_route(route)) {
-        if (h > o_.lift_mm) ++plan_.stats.lifted_higher;
-        plan_.stats.max_lift_mm = std::max(plan_.stats.max_lift_mm, h);
-        return route;
-      }
+    if (auto route = lifted_straight(a, b)) return *route;
+    const Route top = over_the_top(a, b);
+    const double top_lift = top[1].tip.z() - std::min(a.tip.z(), b.tip.z());
+    if (clear_route(top)) {
+      ++plan_.stats.over_the_top;
+      plan_.stats.max_lift_mm = std::max(plan_.stats.max_lift_mm, top_lift);
+      return top;
     }
-    // Over the top: up above everything printed, across, and down again.
+    if (auto route = searched(a, b)) {
+      ++plan_.stats.searched;
+      return *route;
+    }
+    // No clear route: counted and named; the travel goes over the top all the same.
+    ++plan_.stats.unresolved;
+    plan_.stats.unresolved_travels.push_back({plan_.stats.travels, layer_, a.tip, b.tip});
+    plan_.stats.max_lift_mm = std::max(plan_.stats.max_lift_mm, top_lift);
+    return top;
+  }
+
+  // Lifts h = lift_mm, 2 lift_mm, ... up to max_lift_mm along both axes and straight across.
+  std::optional<Route> lifted_straight(const Here& a, const Here& b) {
+    const double l = o_.lift_mm;
+    for (double h = l; h <= o_.max_lift_mm * (1 + 1e-9); h *= 2) {
+      const Route route = {{a.tip + h * a.axis, a.axis}, {b.tip + h * b.axis, b.axis}};
+      const Route checked = h > l ? Route{{a.tip + l * a.axis, a.axis}, route[0], route[1], {b.tip + l * b.axis, b.axis}} : route;
+      if (!clear_route(checked)) continue;
+      if (h > l) ++plan_.stats.lifted_higher;
+      plan_.stats.max_lift_mm = std::max(plan_.stats.max_lift_mm, h);
+      return route;
+    }
+    return std::nullopt;
+  }
+
+  // Up above everything printed, across, and down again.
+  Route over_the_top(const Here& a, const Here& b) const {
     const Vec3 a1 = a.tip + o_.lift_mm * a.axis, b1 = b.tip + o_.lift_mm * b.axis;
     const double z = std::max({top_, a1.z(), b1.z()}) + o_.clearance_mm + o_.lift_mm;
-    const Route route = {{a1, a.axis}, {Vec3(a1.x(), a1.y(), z), a.axis}, {Vec3(b1.x(), b1.y(), z), b.axis}, {b1, b.axis}};
-    ++plan_.stats.over_the_top;
-    if (!clear_route(route)) ++plan_.stats.unresolved;
-    plan_.stats.max_lift_mm = std::max(plan_.stats.max_lift_mm, z - std::min(a.tip.z(), b.tip.z()));
+    return {{a1, a.axis}, {Vec3(a1.x(), a1.y(), z), a.axis}, {Vec3(b1.x(), b1.y(), z), b.axis}, {b1, b.axis}};
+  }
+
+  // The search through free space (travel_search.h) between free points next to the two ends,
+  // in the box around what is printed with room to pass over and around it.
+  std::optional<Route> searched(const Here& a, const Here& b) {
+    const auto from = escape(a), to = escape(b);
+    if (!from || !to) return std::nullopt;
+    Eigen::AlignedBox3d box = printed_box_;
+    box.extend(*from).extend(*to);
+    const double margin = o_.clearance_mm + o_.lift_mm + 2 * o_.search.spacing_mm;
+    box.min() -= Vec3::Constant(margin), box.max() += Vec3::Constant(margin);
+    box.min().z() = std::min({o_.clearance_mm, from->z(), to->z()});  // above the build plate, whatever its extent
+    const RouteSearch found = search_route(*from, *to, box, space_, o_.search);
+    plan_.stats.search_expanded += found.expanded;
+    if (found.points.empty()) return std::nullopt;
+    return turning_route(found.points, a.axis, b.axis);
+  }
+
+  // A free point a short move from a stroke end, where the searched route starts (or ends):
+  // lifted by lift_mm, lift_mm/2, ... down to the clearance, along the nozzle axis first and
+  // then along directions tilted from it by 30° and 60° (8 each, in a fixed order), the first
+  // free one. Like a lift, this move of at most lift_mm next to the strand is not checked.
+  std::optional<Vec3> escape(const Here& h) const {
+    const Vec3 u = h.axis.unitOrthogonal(), v = h.axis.cross(u);
+    for (double l = o_.lift_mm;; l = std::max(l / 2, o_.clearance_mm)) {
+      for (double tilt : {0.0, 30.0, 60.0})
+        for (int k = 0; k < (tilt > 0 ? 8 : 1); ++k) {
+          const double t = tilt * kPi / 180, phi = k * kPi / 4;
+          const Vec3 d = std::cos(t) * h.axis + std::sin(t) * (std::cos(phi) * u + std::sin(phi) * v);
+          if (space_.free(h.tip + l * d)) return h.tip + l * d;
+        }
+      if (l <= o_.clearance_mm) return std::nullopt;
+    }
+  }
+
+  // Waypoints along `points` whose axis turns from `from` to `to` in proportion to the length
+  // covered, as it does across a straight transit; the ends keep the strokes' axes exactly.
+  static Route turning_route(const std::vector<Vec3>& points, const Vec3& from, const Vec3& to) {
+    std::vector<double> s(points.size(), 0.0);
+    for (std::size_t i = 1; i < points.size(); ++i) s[i] = s[i - 1] + (points[i] - points[i - 1]).norm();
+    const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(from, to);
+    Route route;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const double t = s.back() > 0 ? s[i] / s.back() : 1.0;
+      route.push_back({points[i], (Eigen::Quaterniond::Identity().slerp(t, turn) * from).normalized()});
+    }
+    route.front().axis = from;
+    route.back().axis = to;
     return route;
   }
 
@@ -245,6 +364,9 @@ class Planner {
   const TravelOptions& o_;
   const std::vector<TriangleMesh>& meshes_;
   slice::PrintedPart grid_;
+  FreeSpace space_;
+  Eigen::AlignedBox3d printed_box_;  // of the layer patches printed so far (the base plate left out)
+  LayerMark layer_;                  // of the pass being printed
   MovePlan plan_;
   std::optional<Here> here_;
   double e_ = 0;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gstar_code.h"
+#include "travel_search.h"
 #include "mesh.h"
 #include "toolpath.h"
 
@@ -21,6 +22,7 @@ struct TravelOptions {
   double lift_mm = 2.0;        // first lift along the nozzle axis
   double max_lift_mm = 32.0;   // lifts double up to this; beyond, the travel goes over the top
   double clearance_mm = 1.0;   // smallest distance a transit keeps from printed material
+  double bead_width = 1.0;     // s_d (process.step_over_mm): strand width of the sub-layer passes (Fig. 18)
   double voxel_mm = 1.0;       // of the travel-check grid (coarser than the slice stage's; distances stay exact)
   // The printed part's per-surface AABB trees alone answer the checks (a travel samples few
   // points per patch, so building each patch's narrow band would cost more than it saves);
@@ -28,13 +30,24 @@ struct TravelOptions {
   bool use_grid = false;
   double sample_mm = 0.5;      // spacing of the checked points along a transit; below 2 clearances, a
                                // transit through a surface has a sample within half a spacing of it
+  RouteSearchOptions search;   // for the transits that no lift and not the route over the top clears
+};
+
+// A travel for which no clear route was found: it goes over the top regardless.
+struct UnresolvedTravel {
+  std::size_t travel = 0;   // 0-based, in print order
+  LayerMark layer;          // of the pass the travel leads into
+  Eigen::Vector3d from = Eigen::Vector3d::Zero(), to = Eigen::Vector3d::Zero();  // stroke end and next stroke start
 };
 
 struct TravelStats {
   std::size_t strokes = 0, travels = 0;
   std::size_t lifted_higher = 0;   // travels that needed more than lift_mm
   std::size_t over_the_top = 0;    // travels routed above everything printed
-  std::size_t unresolved = 0;      // travels no route kept clear (reported, counted)
+  std::size_t searched = 0;        // travels routed by the free-space search
+  std::size_t search_expanded = 0; // lattice nodes the searches expanded, in all
+  std::size_t unresolved = 0;      // travels for which no clear route was found (reported, counted)
+  std::vector<UnresolvedTravel> unresolved_travels;
   double max_lift_mm = 0;
   double print_length_mm = 0, travel_length_mm = 0;
   double filament_mm = 0;          // E at the end
