@@ -21,7 +21,7 @@ TriangleHierarchy::TriangleHierarchy(const TriangleMesh& surface, std::int64_t f
   std::vector<std::int32_t> order(static_cast<std::size_t>(nf));
   for (Eigen::Index f = 0; f < nf; ++f) {
     for (int k = 0; k < 3; ++k) bounds[std::size_t(f)].extend(surface.V.row(surface.F(f, k)).transpose());
-    centroid[std::size_t(f)] = (bounds[std::size_t(f)].lo + bounds[std::size_t(f)].hi) / 2;
+    centroid[std::size_t(f)] = bounds[std::size_t(f)].center();
     order[std::size_t(f)] = std::int32_t(f);
   }
   nodes_.reserve(2 * std::size_t(nf) / kLeafSize + 1);
@@ -54,7 +54,7 @@ std::int32_t TriangleHierarchy::build(std::vector<std::int32_t>& order, std::int
     return at;
   }
   int axis = 0;
-  (centres.hi - centres.lo).maxCoeff(&axis);
+  centres.sizes().maxCoeff(&axis);
   const std::int32_t mid = begin + (end - begin) / 2;
   std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end, [&](std::int32_t a, std::int32_t b) {
     const double ca = centroid[std::size_t(a)][axis], cb = centroid[std::size_t(b)][axis];
@@ -75,7 +75,7 @@ void TriangleHierarchy::improve(const Eigen::Vector3d& p, NearestTriangle& best)
   stack[std::size_t(top++)] = 0;
   while (top > 0) {
     const Node& node = nodes_[std::size_t(stack[std::size_t(--top)])];
-    if (node.box.squared_distance(p) > best.squared_distance) continue;
+    if (node.box.squaredExteriorDistance(p) > best.squared_distance) continue;
     if (node.count > 0) {
       for (std::int32_t i = node.first; i < node.first + node.count; ++i) {
         const auto& t = corners_[std::size_t(i)];
@@ -88,8 +88,8 @@ void TriangleHierarchy::improve(const Eigen::Vector3d& p, NearestTriangle& best)
       }
       continue;
     }
-    const double dl = nodes_[std::size_t(node.first)].box.squared_distance(p);
-    const double dr = nodes_[std::size_t(node.right)].box.squared_distance(p);
+    const double dl = nodes_[std::size_t(node.first)].box.squaredExteriorDistance(p);
+    const double dr = nodes_[std::size_t(node.right)].box.squaredExteriorDistance(p);
     // The depth is at most log2(faces / 4) + 1 < 64 (median splits), so the stack cannot overflow.
     if (dl <= dr) {
       stack[std::size_t(top++)] = node.right;
@@ -108,7 +108,7 @@ void SurfaceTrees::add(const TriangleMesh& surface, std::int64_t first_index) {
 NearestTriangle SurfaceTrees::nearest(const Eigen::Vector3d& p) const {
   std::vector<std::pair<double, std::size_t>> order;
   order.reserve(trees_.size());
-  for (std::size_t i = 0; i < trees_.size(); ++i) order.emplace_back(trees_[i].box().squared_distance(p), i);
+  for (std::size_t i = 0; i < trees_.size(); ++i) order.emplace_back(trees_[i].box().squaredExteriorDistance(p), i);
   std::sort(order.begin(), order.end());
   NearestTriangle best;
   best.squared_distance = std::numeric_limits<double>::infinity();

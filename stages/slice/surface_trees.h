@@ -10,6 +10,7 @@
 // point-triangle arithmetic as the grid's (closest_point.h), so grid and trees agree to the
 // last bit, and ties go to the smaller triangle index everywhere.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -24,16 +25,7 @@ struct NearestTriangle {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
 };
 
-// An axis-aligned box.
-struct Box3 {
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
-  void extend(const Eigen::Vector3d& p) { lo = lo.cwiseMin(p), hi = hi.cwiseMax(p); }
-  void extend(const Box3& b) { lo = lo.cwiseMin(b.lo), hi = hi.cwiseMax(b.hi); }
-  // Squared distance from p to the box, 0 inside.
-  double squared_distance(const Eigen::Vector3d& p) const {
-    return (lo - p).cwiseMax(p - hi).cwiseMax(0.0).squaredNorm();
-  }
-};
+using Box3 = Eigen::AlignedBox3d;  // empty when default-constructed
 
 // A bounding-volume hierarchy over one surface's triangles (median splits along the longest
 // axis of the centroids, up to 4 triangles per leaf).
