@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <random>
@@ -532,6 +533,87 @@ TEST(TravelSearch, AnEnclosedStrokeIsReportedUnresolvedNotRouted) {
   EXPECT_TRUE(u.from.isApprox(Vec3(-5, 2, 0.5)));
   EXPECT_TRUE(u.to.isApprox(Vec3(5, 2, 0.5)));
   EXPECT_GT(plan.stats.search_expanded, 0u);
+}
+
+namespace {
+
+// `m` without the faces lying in the plane z = `z` (a box with its bottom open).
+TriangleMesh without_faces_at(const TriangleMesh& m, double z) {
+  std::vector<Eigen::Vector3i> kept;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    if (!(m.V(m.F(f, 0), 2) == z && m.V(m.F(f, 1), 2) == z && m.V(m.F(f, 2), 2) == z)) kept.push_back(m.F.row(f));
+  TriangleMesh out;
+  out.V = m.V;
+  out.F.resize(static_cast<Eigen::Index>(kept.size()), 3);
+  for (std::size_t f = 0; f < kept.size(); ++f) out.F.row(static_cast<Eigen::Index>(f)) = kept[f].transpose();
+  return out;
+}
+
+// A room printed first (walls and roof of [-2, 2] x [-6, 6] x [5.5, 9], open below), then a
+// shelf at z = 5 under it and on beyond it to y = 14, 0.5 mm below the walls' lower edges:
+// once the shelf is printed the room is closed to anything that keeps the clearance. The
+// shelf's two strokes run along y with the nozzle leaning along the shelf (as where a layer
+// folds, cf. cow.obj), the first in the room tilted up, the second beyond it tilted down: from
+// the first stroke's end the first free escape (travel.h) leads up into the closed room, the
+// only way on is the one down under the shelf.
+struct Room {
+  std::vector<TriangleMesh> patches = {without_faces_at(test::box(-2, -6, 5.5, 2, 6, 9), 5.5), rectangle(-2, 2, -6, 14, 5)};
+  path::Toolpath toolpath;
+  Room() {
+    path::Pass roof;
+    roof.strokes = {stroke({Vec3(0, -4, 9), Vec3(0, 4, 9)}, {Vec3::UnitZ(), Vec3::UnitZ()})};
+    path::Pass shelf;
+    shelf.order = 1;
+    shelf.patch = 1;
+    const Vec3 up = Vec3(1, 0, 0.3).normalized(), down = Vec3(-1, 0, -0.3).normalized();
+    shelf.strokes = {stroke({Vec3(-1, -3, 5), Vec3(-1, 3, 5)}, {up, up}), stroke({Vec3(1, 9, 5), Vec3(1, 12, 5)}, {down, down})};
+    toolpath.passes = {roof, shelf};
+  }
+};
+
+}  // namespace
+
+TEST(TravelSearch, AStrokeEndWithFreeSpaceOnTwoSidesLeavesByTheSideThatLeadsOn) {
+  const Room room;
+  const TravelOptions o;
+  const MovePlan plan = plan_moves(room.toolpath, room.patches, o);
+  EXPECT_EQ(plan.stats.unresolved, 0u);  // before every escape was a candidate: travel 2, the room's
+  EXPECT_EQ(plan.stats.searched, 2u);    // only free escape from the first stroke's end, unresolved
+  const auto runs = travel_runs(plan.moves);
+  ASSERT_EQ(runs.size(), 4u);  // into the roof stroke, into the room, to the second stroke, the last lift
+  const auto& run = runs[2];
+  ASSERT_GE(run.size(), 3u);
+  // Out under the shelf, not up into the closed room: the checked part of the route (from the
+  // first waypoint to the last) starts below the shelf, never enters the room and keeps the
+  // clearance from everything printed, the shelf's own strokes included.
+  const std::vector<TriangleMesh> printed = {room.patches[0], room.patches[1]};
+  for (std::size_t i = 1; i + 1 < run.size(); ++i) {
+    const Vec3 a = run[i - 1].tip, b = run[i].tip;
+    for (int k = 0; k <= 200; ++k) {
+      const Vec3 q = a + (b - a) * (k / 200.0);
+      EXPECT_FALSE(std::abs(q.x()) < 2 && std::abs(q.y()) < 6 && q.z() > 5 && q.z() < 9) << "at " << q.transpose();
+      EXPECT_GE(distance_to(printed, q), o.clearance_mm - o.sample_mm / 2) << "at " << q.transpose();
+    }
+  }
+  EXPECT_LT(run.front().tip.z(), 5 - o.clearance_mm);
+  // Each end of the route a short move from its stroke end.
+  EXPECT_LE((run.front().tip - Vec3(-1, 3, 5)).norm(), o.lift_mm + 1e-9);
+  EXPECT_LE((run[run.size() - 2].tip - Vec3(1, 9, 5)).norm(), o.lift_mm + 1e-9);
+  EXPECT_TRUE(run.back().tip.isApprox(Vec3(1, 9, 5)));
+}
+
+TEST(TravelSearch, OfSeveralEndsTheCheapestRouteIsTaken) {
+  // No printed material: from two starts to two goals the search takes the pair with the
+  // cheapest sum of costs and length, straight.
+  const FreeSpace space{[](const Vec3&) { return std::numeric_limits<double>::infinity(); }, 1.0, 0.5};
+  const std::vector<RouteEnd> from = {{Vec3(0, 0, 5), 3.0}, {Vec3(0, 4, 5), 0.5}};
+  const std::vector<RouteEnd> to = {{Vec3(10, 0, 5), 0.0}, {Vec3(10, 4, 5), 1.0}};
+  const Eigen::AlignedBox3d box(Vec3(-5, -5, 0), Vec3(15, 10, 10));
+  const RouteSearch r = search_route(from, to, box, space, RouteSearchOptions{});
+  ASSERT_EQ(r.points.size(), 2u);
+  EXPECT_TRUE(r.points.front().isApprox(Vec3(0, 4, 5)));  // 0.5 + 10 + 1 beats 3 + 10 + 0 and 0.5 + 10.8 + 0
+  EXPECT_TRUE(r.points.back().isApprox(Vec3(10, 4, 5)));
+  EXPECT_TRUE(search_route({}, to, box, space, RouteSearchOptions{}).points.empty());
 }
 
 TEST(TravelSearch, ABudgetTooSmallCountsTheTravelUnresolved) {

@@ -253,7 +253,7 @@ class Planner {
   // axis turns on the way across, never while lifting or coming down. By convention the lift
   // (and the descent) up to lift_mm is not checked: it leaves the strand just printed (or
   // comes down onto the one to be printed), whose own material is closer than the clearance
-  // there (a searched route's short escape from a stroke end likewise, see escape). Beyond
+  // there (a searched route's short escape from a stroke end likewise, see escapes). Beyond
   // lift_mm a lift is checked like the rest. First the cheap routes that serve almost every
   // travel and keep the G*-code simple, then the search through free space.
   Route transit(const Here& a, const Here& b) {
@@ -300,33 +300,39 @@ class Planner {
   // The search through free space (travel_search.h) between free points next to the two ends,
   // in the box around what is printed with room to pass over and around it.
   std::optional<Route> searched(const Here& a, const Here& b) {
-    const auto from = escape(a), to = escape(b);
-    if (!from || !to) return std::nullopt;
+    const std::vector<RouteEnd> from = escapes(a), to = escapes(b);
+    if (from.empty() || to.empty()) return std::nullopt;
     Eigen::AlignedBox3d box = printed_box_;
-    box.extend(*from).extend(*to);
+    double low = o_.clearance_mm;  // above the build plate, whatever its extent
+    for (const auto* ends : {&from, &to})
+      for (const RouteEnd& e : *ends) box.extend(e.point), low = std::min(low, e.point.z());
     const double margin = o_.clearance_mm + o_.lift_mm + 2 * o_.search.spacing_mm;
     box.min() -= Vec3::Constant(margin), box.max() += Vec3::Constant(margin);
-    box.min().z() = std::min({o_.clearance_mm, from->z(), to->z()});  // above the build plate, whatever its extent
-    const RouteSearch found = search_route(*from, *to, box, space_, o_.search);
+    box.min().z() = low;
+    const RouteSearch found = search_route(from, to, box, space_, o_.search);
     plan_.stats.search_expanded += found.expanded;
     if (found.points.empty()) return std::nullopt;
     return turning_route(found.points, a.axis, b.axis);
   }
 
-  // A free point a short move from a stroke end, where the searched route starts (or ends):
-  // lifted by lift_mm, lift_mm/2, ... down to the clearance, along the nozzle axis first and
-  // then along directions tilted from it by 30° and 60° (8 each, in a fixed order), the first
-  // free one. Like a lift, this move of at most lift_mm next to the strand is not checked.
-  std::optional<Vec3> escape(const Here& h) const {
+  // The free points a short move from a stroke end where a searched route may start (or end),
+  // each with the move's length: lifted by lift_mm, lift_mm/2, ... down to the clearance, along
+  // the nozzle axis and along directions tilted from it by 30° and 60° (8 each), in a fixed
+  // order. All of them, not the first: a stroke end deep in a fold of the part may have free
+  // space on two sides, the pocket the nozzle came in by and one that leads elsewhere, and only
+  // the search can tell which joins the other end. Like a lift, this move of at most lift_mm
+  // next to the strand is not checked.
+  std::vector<RouteEnd> escapes(const Here& h) const {
+    std::vector<RouteEnd> ends;
     const Vec3 u = h.axis.unitOrthogonal(), v = h.axis.cross(u);
     for (double l = o_.lift_mm;; l = std::max(l / 2, o_.clearance_mm)) {
       for (double tilt : {0.0, 30.0, 60.0})
         for (int k = 0; k < (tilt > 0 ? 8 : 1); ++k) {
           const double t = tilt * kPi / 180, phi = k * kPi / 4;
           const Vec3 d = std::cos(t) * h.axis + std::sin(t) * (std::cos(phi) * u + std::sin(phi) * v);
-          if (space_.free(h.tip + l * d)) return h.tip + l * d;
+          if (space_.free(h.tip + l * d)) ends.push_back({h.tip + l * d, l});
         }
-      if (l <= o_.clearance_mm) return std::nullopt;
+      if (l <= o_.clearance_mm) return ends;
     }
   }
 

@@ -1,5 +1,6 @@
 #include "travel_search.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -32,7 +33,8 @@ class Lattice {
     return lo_ + Cell(static_cast<int>(x), static_cast<int>(yz % size_.y()), static_cast<int>(yz / size_.y()));
   }
   Vec3 point(const Cell& c) const { return origin_ + spacing_ * c.cast<double>().matrix(); }
-  // One past the last node: the goal's index.
+  Cell nearest(const Vec3& p) const { return ((p - origin_) / spacing_).array().round().cast<int>(); }
+  // One past the last node.
   std::int64_t end() const { return static_cast<std::int64_t>(size_.x()) * size_.y() * size_.z(); }
 
  private:
@@ -51,24 +53,25 @@ std::vector<Cell> neighbour_offsets() {
   return d;
 }
 
+// Node ids: the lattice's [0, end), then one per goal, then one per start.
 class AStar {
  public:
-  AStar(const Vec3& from, const Vec3& to, const Eigen::AlignedBox3d& box, const FreeSpace& space,
-        const RouteSearchOptions& o)
-      : to_(to), space_(space), o_(o), lattice_(from, o.spacing_mm, box), goal_(lattice_.end()) {}
+  AStar(const std::vector<RouteEnd>& from, const std::vector<RouteEnd>& to, const Eigen::AlignedBox3d& box,
+        const FreeSpace& space, const RouteSearchOptions& o)
+      : from_(from), to_(to), space_(space), o_(o), lattice_(from.front().point, o.spacing_mm, box),
+        goals_(lattice_.end()), starts_(goals_ + static_cast<std::int64_t>(to.size())) {}
 
   RouteSearch run() {
     RouteSearch r;
-    const std::int64_t start = lattice_.index(Cell::Zero());
-    nodes_[start].g = 0;
-    open_.push({heuristic(lattice_.point(Cell::Zero())), start});
+    for (std::size_t k = 0; k < from_.size(); ++k)
+      relax(starts_ + static_cast<std::int64_t>(k), -1, from_[k].cost, from_[k].point);
     while (!open_.empty()) {
       const auto [f, id] = open_.top();
       open_.pop();
       Node& n = nodes_[id];
       if (n.closed) continue;
       n.closed = true;
-      if (id == goal_) {
+      if (goal(id)) {
         r.points = shorten_route(path_to(id), space_);
         break;
       }
@@ -94,8 +97,17 @@ class AStar {
     bool operator>(const Open& b) const { return f != b.f ? f > b.f : id > b.id; }
   };
 
-  double heuristic(const Vec3& p) const { return (to_ - p).norm(); }
-  Vec3 point(std::int64_t id) const { return id == goal_ ? to_ : lattice_.point(lattice_.cell(id)); }
+  bool goal(std::int64_t id) const { return id >= goals_ && id < starts_; }
+  const RouteEnd& end_of(std::int64_t id) const {
+    return goal(id) ? to_[static_cast<std::size_t>(id - goals_)] : from_[static_cast<std::size_t>(id - starts_)];
+  }
+  // The cheapest way on to any goal, were it straight: never more than the true rest.
+  double heuristic(const Vec3& p) const {
+    double h = kInf;
+    for (const RouteEnd& t : to_) h = std::min(h, (t.point - p).norm() + t.cost);
+    return h;
+  }
+  Vec3 point(std::int64_t id) const { return id < goals_ ? lattice_.point(lattice_.cell(id)) : end_of(id).point; }
 
   // Exact distance of a node to the printed material, asked once per search.
   double distance(std::int64_t id, const Vec3& p) {
@@ -111,45 +123,67 @@ class AStar {
     return std::min(da, db) - (b - a).norm() / 2 >= space_.clearance || space_.clear(a, b);
   }
 
+  bool improves(std::int64_t id, double g) const {
+    const auto it = nodes_.find(id);
+    return it == nodes_.end() || (!it->second.closed && it->second.g > g);
+  }
+
+  // A goal's cost is in its g, and nothing is left to estimate there.
   void relax(std::int64_t id, std::int64_t parent, double g, const Vec3& p) {
     Node& n = nodes_[id];
     n.g = g;
     n.parent = parent;
-    open_.push({g + heuristic(p), id});
+    open_.push({goal(id) ? g : g + heuristic(p), id});
+  }
+
+  // To the lattice node at `nc` from node `id` at p, if free and the segment clear.
+  void step(std::int64_t id, const Vec3& p, double g, const Cell& nc) {
+    if (!lattice_.inside(nc)) return;
+    const std::int64_t nid = lattice_.index(nc);
+    const Vec3 q = lattice_.point(nc);
+    const double ng = g + (q - p).norm();
+    if (!improves(nid, ng)) return;
+    const double dq = distance(nid, q);
+    if (dq < space_.clearance || !edge_clear(p, distance(id, p), q, dq)) return;
+    relax(nid, id, ng, q);
   }
 
   void expand(std::int64_t id, double g) {
-    const Cell c = lattice_.cell(id);
-    const Vec3 p = lattice_.point(c);
-    const double dp = distance(id, p);
-    for (const Cell& d : offsets_) {
-      const Cell nc = c + d;
-      if (!lattice_.inside(nc)) continue;
-      const std::int64_t nid = lattice_.index(nc);
-      const Vec3 q = lattice_.point(nc);
-      const double ng = g + (q - p).norm();
-      if (nodes_.count(nid) && (nodes_[nid].closed || nodes_[nid].g <= ng)) continue;
-      const double dq = distance(nid, q);
-      if (dq < space_.clearance || !edge_clear(p, dp, q, dq)) continue;
-      relax(nid, id, ng, q);
+    const Vec3 p = point(id);
+    if (id < goals_) {
+      const Cell c = lattice_.cell(id);
+      for (const Cell& d : offsets_) step(id, p, g, c + d);
+    } else if (const Cell c = lattice_.nearest(p); lattice_.point(c) == p) {  // a start on the lattice
+      step(id, p, g, c);
+    } else {  // a start between nodes: on to those within two spacings
+      for (int z = -2; z <= 2; ++z)
+        for (int y = -2; y <= 2; ++y)
+          for (int x = -2; x <= 2; ++x)
+            if ((lattice_.point(c + Cell(x, y, z)) - p).norm() <= 2 * o_.spacing_mm) step(id, p, g, c + Cell(x, y, z));
     }
-    const double to_goal = (to_ - p).norm();
-    const double ng = g + to_goal;
-    if (to_goal <= 2 * o_.spacing_mm && (!nodes_.count(goal_) || nodes_[goal_].g > ng) && space_.clear(p, to_))
-      relax(goal_, id, ng, to_);
+    for (std::size_t k = 0; k < to_.size(); ++k) {
+      const std::int64_t gid = goals_ + static_cast<std::int64_t>(k);
+      const double to_goal = (to_[k].point - p).norm();
+      const double ng = g + to_goal + to_[k].cost;
+      if (to_goal <= 2 * o_.spacing_mm && improves(gid, ng) && space_.clear(p, to_[k].point))
+        relax(gid, id, ng, to_[k].point);
+    }
   }
 
+  // The points back to the start, without the repeat where a start is a lattice node.
   std::vector<Vec3> path_to(std::int64_t id) const {
     std::vector<Vec3> back;
-    for (; id >= 0; id = nodes_.at(id).parent) back.push_back(point(id));
+    for (; id >= 0; id = nodes_.at(id).parent)
+      if (back.empty() || point(id) != back.back()) back.push_back(point(id));
     return {back.rbegin(), back.rend()};
   }
 
-  Vec3 to_;
+  const std::vector<RouteEnd>& from_;
+  const std::vector<RouteEnd>& to_;
   const FreeSpace& space_;
   const RouteSearchOptions& o_;
   Lattice lattice_;
-  std::int64_t goal_;
+  std::int64_t goals_, starts_;
   std::vector<Cell> offsets_ = neighbour_offsets();
   std::unordered_map<std::int64_t, Node> nodes_;
   std::unordered_map<std::int64_t, double> distance_;
@@ -165,11 +199,12 @@ bool FreeSpace::clear(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const 
   return true;
 }
 
-RouteSearch search_route(const Eigen::Vector3d& from, const Eigen::Vector3d& to, const Eigen::AlignedBox3d& box,
-                         const FreeSpace& space, const RouteSearchOptions& options) {
+RouteSearch search_route(const std::vector<RouteEnd>& from, const std::vector<RouteEnd>& to,
+                         const Eigen::AlignedBox3d& box, const FreeSpace& space, const RouteSearchOptions& options) {
+  if (from.empty() || to.empty()) return {};
   Eigen::AlignedBox3d b = box;
-  b.extend(from);
-  b.extend(to);
+  for (const auto* ends : {&from, &to})
+    for (const RouteEnd& e : *ends) b.extend(e.point);
   return AStar(from, to, b, space, options).run();
 }
 

@@ -36,12 +36,22 @@ struct RouteSearch {
   bool gave_up = false;      // the budget ran out (false and no route: the reachable free lattice is exhausted)
 };
 
-// A shortest lattice route from `from` to `to` (both free) inside `box`, then shortened. The
-// lattice is anchored at `from` with 26-neighbour moves, each checked with FreeSpace::clear;
-// `to` joins from any node within two spacings whose segment to it is clear. Deterministic:
-// fixed neighbour order, ties between equal costs broken by node index.
-RouteSearch search_route(const Eigen::Vector3d& from, const Eigen::Vector3d& to, const Eigen::AlignedBox3d& box,
-                         const FreeSpace& space, const RouteSearchOptions& options);
+// A free point where a route may begin or end, and the cost (length) of the move between it
+// and the stroke end it stands for. A stroke end has several: the short escapes in different
+// directions (travel.h), which may lie in different pockets of free space.
+struct RouteEnd {
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  double cost = 0;
+};
+
+// A shortest route from one of `from` to one of `to` (all free) inside `box`, counting the
+// ends' costs, then shortened; it runs from the chosen start's point to the chosen goal's.
+// The lattice is anchored at from[0] with 26-neighbour moves, each checked with
+// FreeSpace::clear; a start joins the lattice nodes, and a goal the nodes or starts, within two
+// spacings whose segment to it is clear. Deterministic: fixed neighbour order, ties between
+// equal costs broken by node index. No route when either list is empty.
+RouteSearch search_route(const std::vector<RouteEnd>& from, const std::vector<RouteEnd>& to,
+                         const Eigen::AlignedBox3d& box, const FreeSpace& space, const RouteSearchOptions& options);
 
 // String pulling: one pass along the route dropping each waypoint whose neighbours (the last
 // kept one and the next) are joined by a clear segment; repeated while it drops any.
