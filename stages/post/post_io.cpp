@@ -7,7 +7,6 @@
 #include <numbers>
 
 #include "hash.h"
-#include "viewer.h"
 
 namespace isolayer::post {
 namespace {
@@ -91,7 +90,7 @@ void write_post(const std::filesystem::path& output, const PrinterFiles& f, cons
   };
   side_file(kGStarFile, f.gstar);
   if (f.machine) side_file(machine_file_name(kinematics), f.machine->text);
-  side_file(kViewerFile, viewer_html(f.gstar));  // the toolpath viewer, beside the G*-code
+  side_file(kViewerFile, f.viewer);  // the toolpath viewer, beside the G*-code
 
   std::vector<std::int64_t> order, patch, pass, count, line;
   std::vector<double> delta, e, t;

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include <tbb/parallel_invoke.h>
+
+#include "viewer.h"
 
 namespace isolayer::post {
 namespace {
@@ -45,19 +48,26 @@ PrinterFiles make_printer_files(const path::Toolpath& toolpath, const std::vecto
   setup.header = header;
   f.gstar = write_gstar(f.moves, setup);
   f.gstar_lines = static_cast<std::size_t>(std::count(f.gstar.begin(), f.gstar.end(), '\n'));
-  f.passes = pass_records(f.moves, f.gstar, o.travel_feed);
-  f.print_moves = static_cast<std::size_t>(
-      std::count_if(f.moves.begin(), f.moves.end(), [](const Move& m) { return m.kind == Move::Kind::Print; }));
-  const std::vector<double> elapsed = elapsed_min(f.moves, o.travel_feed);
-  f.time_s = elapsed.empty() ? 0 : 60 * elapsed.back();
-  if (o.machine) {
+  // From the G*-code on, the machine file (with its replay) and the rest are independent: made
+  // side by side (the machine file is the longer part).
+  const auto machine_file = [&] {
+    if (!o.machine) return;
     const std::vector<Move> written = parse_gstar(f.gstar, o.machine->source);
     f.machine = write_machine_gcode(written, *o.machine, setup);
     if (o.replay) {
       f.replay = replay_machine_gcode(f.machine->text, written, o.machine->machine);
       check_replay(*f.replay);
     }
-  }
+  };
+  const auto the_rest = [&] {
+    f.passes = pass_records(f.moves, f.gstar, o.travel_feed);
+    f.print_moves = static_cast<std::size_t>(
+        std::count_if(f.moves.begin(), f.moves.end(), [](const Move& m) { return m.kind == Move::Kind::Print; }));
+    const std::vector<double> elapsed = elapsed_min(f.moves, o.travel_feed);
+    f.time_s = elapsed.empty() ? 0 : 60 * elapsed.back();
+    f.viewer = viewer_html(f.gstar);
+  };
+  tbb::parallel_invoke(machine_file, the_rest);
   return f;
 }
 

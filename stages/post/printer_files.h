@@ -1,7 +1,8 @@
 #pragma once
 // What the post stage makes of a toolpath, in memory: the moves (travel.h), the G*-code text,
 // the machine G-code (machine_gcode.h) made from the G*-code as written (so that the two files
-// agree to the machine file's own decimals), and the forward-kinematics replay of it.
+// agree to the machine file's own decimals), the forward-kinematics replay of it, and the
+// toolpath viewer page.
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,6 +31,7 @@ struct PrinterFiles {
   double time_s = 0;                 // estimated from the G*-code's feeds
   std::optional<MachineCode> machine;   // print.<kinematics>.gcode
   std::optional<ReplayReport> replay;
+  std::string viewer;                // print.html, the toolpath viewer of the G*-code
 };
 
 // `header` lines go at the top of both files (the parameters in force). Throws InputError for
