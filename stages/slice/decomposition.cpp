@@ -147,6 +147,20 @@ Build build_at(const contours::FieldSurface& surface, double delta, double inter
   return b;
 }
 
+// What follows a build of a level if it is accepted: the layer below the next level, and
+// the next level's step by Eq. 10 from it (nullopt at the top).
+struct Following {
+  contours::LayerBelow below;
+  std::optional<contours::LevelStep> step;
+};
+
+Following following(const contours::FieldSurface& surface, const contours::Level& level,
+                    const contours::LevelChoiceOptions& choice) {
+  Following f{contours::layer_below(level.contour, level.patches), std::nullopt};
+  f.step = contours::next_level(surface, level.delta, f.below, choice);
+  return f;
+}
+
 // Builds of the next level's first attempt, started on another core while the current level
 // is still being built and measured, on the guess that the current build will be accepted
 // (it is for 74 of the bunny's 128 builds). A build is a pure function of (δ, Δδ, the layer
@@ -268,28 +282,27 @@ Decomposition decompose(const field::FieldResult& field, const harmonic::SolidCl
   SpeculativeBuilds guesses;
   const bool speculate = tbb::this_task_arena::max_concurrency() > 1;
   Progress progress("curved layers", static_cast<long>(surface.delta_max * 1000));
-  while (true) {
-    const auto step = contours::next_level(surface, delta, below, o.choice);
-    if (!step) break;
+  for (auto step = contours::next_level(surface, delta, below, o.choice); step;) {
     double interval = step->interval;
     LevelRecord record;
     Build b;
+    std::shared_ptr<const Following> next;  // of the last build
     bool reached_top = false;
     for (int attempt = 0;; ++attempt) {
-      if (auto guessed = attempt == 0 ? guesses.take(delta, interval) : std::nullopt) {
+      std::optional<Build> guessed = attempt == 0 ? guesses.take(delta, interval) : std::nullopt;
+      if (guessed)
         b = std::move(*guessed);
-      } else {
+      else
         b.level = contours::make_level(surface, surface.contour(delta + interval), interval, below);
-        if (speculate) {
-          // The next level's first build, should this one be accepted as it is.
-          auto next_below = std::make_shared<contours::LayerBelow>(contours::layer_below(b.level.contour, b.level.patches));
-          if (const auto next = contours::next_level(surface, b.level.delta, *next_below, o.choice))
-            guesses.start(b.level.delta, next->interval, [&surface, &solid, &o, next_below, d0 = b.level.delta, i0 = next->interval] {
-              return build_at(surface, d0, i0, *next_below, solid, o);
-            });
-        }
-        b.patches = build_level(b.level, solid, o);
-      }
+      // The next level's first build, on another core, should this one be accepted as it is;
+      // only while this one is built here: after a guessed build the next guess would start
+      // barely before it is needed (measured on the bunny: no faster, about 7 % more CPU).
+      next = std::make_shared<const Following>(following(surface, b.level, o.choice));
+      if (speculate && !guessed && next->step)
+        guesses.start(b.level.delta, next->step->interval, [&surface, &solid, &o, next, d0 = b.level.delta] {
+          return build_at(surface, d0, next->step->interval, next->below, solid, o);
+        });
+      if (!guessed) b.patches = build_level(b.level, solid, o);
       measure(b.patches, printed);
       record.min_thickness = min_thickness(b.patches);
       if (attempt == 0) record.intersected = record.min_thickness < 0;
@@ -319,8 +332,9 @@ Decomposition decompose(const field::FieldResult& field, const harmonic::SolidCl
     }
     record.delta = b.level.delta;
     record.interval = interval;
-    below = contours::layer_below(b.level.contour, b.level.patches);
+    below = next->below;
     delta = b.level.delta;
+    step = next->step;
     accept(d, printed, record, b, b.level.mean_thickness, o.tau_max);
     progress.update(static_cast<long>(delta * 1000));
   }

@@ -51,9 +51,6 @@ void run(const StageContext& ctx) {
   if (ctx.params.boolean("planar_baseline") && !curved.levels.empty()) {
     slice::DecompositionOptions p = o;
     p.fixed_interval = f.mesh.V.col(2).maxCoeff() / static_cast<double>(curved.levels.size() + 1);
-    // Planar layers need only their boundary points measured (HT): the trees alone do that
-    // with the same exact distances, without paying for each layer's narrow band.
-    p.grid.use_grid = false;
     planar = slice::decompose(f, solid, p);
   }
   int rectified = 0;
