@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <optional>
 
 #include <Eigen/Geometry>
@@ -16,7 +17,6 @@ namespace isolayer::post {
 namespace {
 
 using Vec3 = Eigen::Vector3d;
-constexpr double kPi = 3.14159265358979323846;
 
 // The passes of one layer patch, printed one after the other (Fig. 18's sub-layers).
 struct PatchGroup {
@@ -328,7 +328,7 @@ class Planner {
     for (double l = o_.lift_mm;; l = std::max(l / 2, o_.clearance_mm)) {
       for (double tilt : {0.0, 30.0, 60.0})
         for (int k = 0; k < (tilt > 0 ? 8 : 1); ++k) {
-          const double t = tilt * kPi / 180, phi = k * kPi / 4;
+          const double t = tilt * std::numbers::pi / 180, phi = k * std::numbers::pi / 4;
           const Vec3 d = std::cos(t) * h.axis + std::sin(t) * (std::cos(phi) * u + std::sin(phi) * v);
           if (space_.free(h.tip + l * d)) ends.push_back({h.tip + l * d, l});
         }
