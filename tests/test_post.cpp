@@ -604,14 +604,16 @@ TEST(TravelSearch, AStrokeEndWithFreeSpaceOnTwoSidesLeavesByTheSideThatLeadsOn) 
 
 TEST(TravelSearch, OfSeveralEndsTheCheapestRouteIsTaken) {
   // No printed material: from two starts to two goals the search takes the pair with the
-  // cheapest sum of costs and length, straight.
+  // cheapest sum of end costs and lattice length (1 mm lattice, 26 neighbours): 0.5 + 10 + 1 =
+  // 11.5 beats 3 + 10 + 0 = 13 and 0.5 + (4√2 + 6) + 0 = 12.2, though that last pair is 11.3
+  // in a straight line: the pairs are compared on the lattice, before string pulling.
   const FreeSpace space{[](const Vec3&) { return std::numeric_limits<double>::infinity(); }, 1.0, 0.5};
   const std::vector<RouteEnd> from = {{Vec3(0, 0, 5), 3.0}, {Vec3(0, 4, 5), 0.5}};
   const std::vector<RouteEnd> to = {{Vec3(10, 0, 5), 0.0}, {Vec3(10, 4, 5), 1.0}};
   const Eigen::AlignedBox3d box(Vec3(-5, -5, 0), Vec3(15, 10, 10));
   const RouteSearch r = search_route(from, to, box, space, RouteSearchOptions{});
   ASSERT_EQ(r.points.size(), 2u);
-  EXPECT_TRUE(r.points.front().isApprox(Vec3(0, 4, 5)));  // 0.5 + 10 + 1 beats 3 + 10 + 0 and 0.5 + 10.8 + 0
+  EXPECT_TRUE(r.points.front().isApprox(Vec3(0, 4, 5)));
   EXPECT_TRUE(r.points.back().isApprox(Vec3(10, 4, 5)));
   EXPECT_TRUE(search_route({}, to, box, space, RouteSearchOptions{}).points.empty());
 }
