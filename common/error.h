@@ -13,8 +13,16 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The plan was written but fails its verification (or has unresolved collisions): the
+// artefacts stand, the summary and report.json say where, and the exit status is 3.
+class PlanRejected : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInternal = 1;
 inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitPlanRejected = 3;
 
 }  // namespace isolayer

@@ -106,6 +106,9 @@ int stage_main(int argc, char** argv, const StageProgram& program) {
   } catch (const InputError& e) {
     std::cerr << "isolayer-" << program.name << ": " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const PlanRejected& e) {
+    std::cerr << "isolayer-" << program.name << ": " << e.what() << "\n";
+    return kExitPlanRejected;
   } catch (const std::exception& e) {
     std::cerr << "isolayer-" << program.name << ": internal error: " << e.what() << "\n";
     return kExitInternal;

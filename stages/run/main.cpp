@@ -2,6 +2,7 @@
 //   isolayer run MESH -o DIR [-c PIPELINE.toml] [--set stage.key=value]... [--from STAGE]
 //                [--only STAGE] [--force] [--plots]
 //   isolayer inspect FILE|DIR [--mesh MESH] [-c PIPELINE.toml] [--set ...]... [--json]
+//   isolayer verify DIR [-c PIPELINE.toml] [--set verify.key=value]...
 //   isolayer plots DIR
 //   isolayer view GCODE [-o HTML]
 #include <CLI/CLI.hpp>
@@ -84,6 +85,13 @@ int main(int argc, char** argv) {
   add_pipeline_options(inspect_cmd, pipeline, o.overrides);
   inspect_cmd->add_flag("--json", json, "print JSON instead of text");
 
+  CLI::App* verify_cmd = app.add_subcommand(
+      "verify", "verify a finished run's print.gcode against its part (the verify stage alone); exit 3 when the plan fails");
+  verify_cmd->add_option("dir", target, "a run directory")->required();
+  add_pipeline_options(verify_cmd, pipeline, o.overrides);
+  verify_cmd->add_option("--threads", o.threads, "worker threads (default: all cores)");
+  verify_cmd->add_flag("-q,--quiet", o.quiet, "no messages but errors");
+
   CLI::App* plots_cmd = app.add_subcommand(
       "plots", "PNG plots of a run directory: HT histograms curved vs planar (Fig. 27), thickness per layer, layers, field");
   plots_cmd->add_option("dir", target, "a run directory")->required();
@@ -105,6 +113,10 @@ int main(int argc, char** argv) {
   o.pipeline = pipeline;
   if (*inspect_cmd) return run::inspect_main(target, o, json);
   if (*plots_cmd) return plots(target, false);
+  if (*verify_cmd) {
+    o.out_dir = target;
+    return run::verify_run(o);
+  }
   if (*view_cmd) return view(target, html);
   o.out_dir = out;
   if (!from.empty()) o.from = from;

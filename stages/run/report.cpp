@@ -74,7 +74,26 @@ std::vector<std::string> summary_lines(const nlohmann::json& r) {
                     number(g.value("extruded_volume_mm3", 0.0) / 1000, 1) + " cm³); estimated print time " +
                     duration(g.value("estimated_time_s", 0.0)) + "; " + g.value("file", std::string()));
   }
+  if (const auto& v = at(r, "verify"); v.is_object()) {
+    const auto& c = v.value("collisions", nlohmann::json::object());
+    lines.push_back("verify: volume " + number(100 * v.value("volume_ratio", 0.0), 1) + " % of the part, coverage " +
+                    number(100 * v.value("coverage", 0.0), 1) + " %, outside " +
+                    number(100 * v.value("fraction_outside", 0.0), 2) + " %, unsupported " +
+                    number(v.value("unsupported_area_mm2", 0.0), 0) + " mm² (planar " +
+                    number(v.value("planar_unsupported_area_mm2", 0.0), 0) + "), collisions " +
+                    std::to_string(c.value("material", 0) + c.value("plate", 0)) + ": " +
+                    v.value("verdict", std::string("?")) + (v.value("accepted", false) ? " (accepted)" : ""));
+  }
   return lines;
+}
+
+std::optional<std::string> plan_rejection(const nlohmann::json& r, const std::filesystem::path& dir) {
+  const auto& v = at(r, "verify");
+  if (!v.is_object() || v.value("verdict", std::string()) != "fail" || v.value("accepted", false)) return std::nullopt;
+  std::string why;
+  for (const auto& f : v.value("failures", nlohmann::json::array())) why += "\n  - " + f.get<std::string>();
+  return (dir / v.value("gcode", std::string("print.gcode"))).string() +
+         " fails verification: do not print it (verify.accept=true keeps it anyway):" + why;
 }
 
 void write_report(const std::filesystem::path& path, const nlohmann::json& report) {

@@ -5,6 +5,7 @@
 // without a change here.
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,10 @@ nlohmann::json report_fragment(const std::filesystem::path& artefact);
 // A few lines for people at the end of a run: layers, HT curved against planar, path length,
 // filament and estimated time, each when the report has it.
 std::vector<std::string> summary_lines(const nlohmann::json& report);
+
+// Why the plan must not be run, when its verification failed and was not accepted (the run
+// then ends with exit status 3), naming the G*-code in `dir`; nullopt otherwise.
+std::optional<std::string> plan_rejection(const nlohmann::json& report, const std::filesystem::path& dir);
 
 // Writes the report atomically (temporary file, then rename).
 void write_report(const std::filesystem::path& path, const nlohmann::json& report);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -149,6 +150,49 @@ std::optional<std::string> stale_reason(const std::filesystem::path& output, con
 }
 
 
+int verify_run(const RunOptions& o) {
+  set_log_prefix("isolayer");
+  set_log_quiet(o.quiet);
+  try {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(o.out_dir, ec)) throw InputError(o.out_dir.string() + ": not a run directory");
+    for (const char* name : {"post.h5", "field.h5"})
+      if (!std::filesystem::is_regular_file(o.out_dir / name, ec))
+        throw InputError((o.out_dir / name).string() + ": no such file (run `isolayer run` into this directory first)");
+    std::vector<std::string> args = {(o.out_dir / "post.h5").string(), (o.out_dir / "field.h5").string(), "-o",
+                                     (o.out_dir / "verify.h5").string()};
+    const auto more = common_args(o);
+    args.insert(args.end(), more.begin(), more.end());
+    if (o.threads > 0) args.insert(args.end(), {"--threads", std::to_string(o.threads)});
+    if (o.quiet) args.push_back("--quiet");
+    const ChildResult r = run_child(executable_dir() / "isolayer-verify", args, false);
+    if (r.exit_status != 0 && r.exit_status != kExitPlanRejected)
+      return r.exit_status == kExitBadInput ? kExitBadInput : kExitInternal;
+    const auto report_file = o.out_dir / "report.json";
+    nlohmann::json report = nlohmann::json::object();
+    if (std::filesystem::is_regular_file(report_file, ec)) {
+      std::ifstream in(report_file);
+      report = nlohmann::json::parse(in, nullptr, false);
+      if (!report.is_object()) throw InputError(report_file.string() + ": is not a JSON object");
+    }
+    const nlohmann::json fragment = report_fragment(o.out_dir / "verify.h5");
+    merge_report(report, fragment);
+    write_report(report_file, report);
+    for (const auto& line : summary_lines(fragment)) log_line(line);
+    if (const auto rejection = plan_rejection(report, o.out_dir)) {
+      std::cerr << "isolayer: " << *rejection << "\n";
+      return kExitPlanRejected;
+    }
+    return kExitOk;
+  } catch (const InputError& e) {
+    if (*e.what()) std::cerr << "isolayer: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "isolayer: internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+}
+
 std::vector<StageStatus> pipeline_status(const RunOptions& o) {
   const PipelineConfig config = load_pipeline(o.pipeline, o.overrides);
   check_sections(config);
@@ -227,7 +271,9 @@ int run_pipeline(const RunOptions& o) {
         const auto t0 = std::chrono::steady_clock::now();
         const ChildResult r = run_child(s.executable, args, false);
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (r.exit_status != 0) {
+        // Status 3: the stage wrote its output, and the plan fails its verification; the
+        // report below says so and the run ends with 3.
+        if (r.exit_status != 0 && r.exit_status != kExitPlanRejected) {
           std::cerr << "isolayer: stage " << name << " failed (exit status " << r.exit_status << ")\n";
           if (created_dir) std::filesystem::remove(o.out_dir, ec);  // only if still empty
           return r.exit_status == kExitBadInput ? kExitBadInput : kExitInternal;
@@ -246,6 +292,11 @@ int run_pipeline(const RunOptions& o) {
     write_report(o.out_dir / "report.json", report);
     for (const auto& line : summary_lines(report)) log_line(line);
     log_line("done in " + seconds_text(total) + ": " + (o.out_dir / "report.json").string());
+    if (const auto rejection = plan_rejection(report, o.out_dir)) {
+      // The verify stage has listed the failures when it ran now; from an earlier run, say them here.
+      std::cerr << "isolayer: " << (timing.contains("verify") ? rejection->substr(0, rejection->find(':')) : *rejection) << "\n";
+      return kExitPlanRejected;
+    }
     return kExitOk;
   } catch (const InputError& e) {
     if (*e.what()) std::cerr << "isolayer: " << e.what() << "\n";

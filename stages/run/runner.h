@@ -30,6 +30,11 @@ std::optional<std::string> stale_reason(const std::filesystem::path& output, con
 // Returns the exit status for the command line.
 int run_pipeline(const RunOptions& options);
 
+// `isolayer verify DIR`: the verification stage alone on a finished run in options.out_dir
+// (its post.h5 with print.gcode beside it, and field.h5), its figures merged into
+// DIR/report.json. Returns the exit status: 0, 2 for bad input, 3 when the plan fails.
+int verify_run(const RunOptions& options);
+
 // Where each stage of the pipeline stands in options.out_dir, by the same rules as a run
 // (for `isolayer inspect DIR`). With no options.mesh, a stage reading the mesh is judged on
 // everything but the mesh itself (inputs_checked false).

@@ -1,0 +1,12 @@
+# The verification stage: the plan judged from its G*-code and the part's mesh (algorithm
+# library: bead sampling, the voxel grid and its cone queries, the checks; artefact I/O; thin main).
+add_library(isolayer_verify STATIC bead_samples.cpp voxel_grid.cpp solid_columns.cpp verify.cpp verify_params.cpp)
+target_include_directories(isolayer_verify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# gstar_code (parse_gstar) from post, the exact nearest-triangle trees from slice.
+target_link_libraries(isolayer_verify PUBLIC isolayer_common isolayer_post isolayer_slice PRIVATE TBB::tbb)
+
+add_library(isolayer_verify_io STATIC verify_io.cpp)
+target_link_libraries(isolayer_verify_io PUBLIC isolayer_verify nlohmann_json::nlohmann_json)
+
+add_executable(isolayer-verify main.cpp)
+target_link_libraries(isolayer-verify PRIVATE isolayer_verify_io isolayer_post_io isolayer_field_io)

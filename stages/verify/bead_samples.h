@@ -1,0 +1,66 @@
+#pragma once
+// The beads a G*-code plan deposits, as the printer would run it: every print move cut into
+// short samples, each a box of the bead's width s_d across the path, its thickness τ along the
+// nozzle axis below the tip, τ recovered from the move's filament by Eq. 12
+// (ΔE = s_d · τ · Δs / (π r_m²)), and the poses of travel moves sampled for the head checks.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "gstar_code.h"
+
+namespace isolayer::verify {
+
+struct SamplingOptions {
+  double bead_width = 1.0;         // s_d, mm
+  double filament_diameter = 1.75; // 2 r_m, mm
+  double spacing = 0.5;            // longest sample along a print move, mm
+  double travel_spacing = 1.0;     // between head checks along travels, mm
+};
+
+// One `;LAYER:` block of the G*-code: a layer patch or a sub-layer pass (Fig. 18).
+struct Block {
+  post::LayerMark mark;
+  std::size_t line = 0;            // of its ;LAYER: line
+  std::int32_t first_sample = 0;   // its bead samples are [first_sample, end_sample)
+  std::int32_t end_sample = 0;
+  double volume = 0;               // filament volume deposited in it, mm³
+};
+
+struct BeadSample {
+  Eigen::Vector3d tip;     // nozzle tip at the sample's middle (the top of the bead), mm
+  Eigen::Vector3d axis;    // unit nozzle axis
+  Eigen::Vector3d along;   // unit, the path direction made orthogonal to the axis
+  Eigen::Vector3d across;  // unit, axis × along
+  double thickness = 0;    // τ, mm
+  double length = 0;       // along the path, mm
+  std::int32_t block = 0;
+  std::size_t line = 0;    // the G*-code line of its move
+  Eigen::Vector3d centre() const { return tip - 0.5 * thickness * axis; }
+};
+
+struct HeadPose {
+  Eigen::Vector3d tip, axis;
+  std::int32_t block = -1;   // the block it moves in (-1: before the first)
+  bool travel = false;
+  std::size_t line = 0;
+};
+
+struct PlanSamples {
+  std::vector<Block> blocks;
+  std::vector<BeadSample> beads;  // in print order; a bead's index is its print order
+  std::vector<HeadPose> poses;    // along print moves (one per bead sample) and travels
+  double deposited_volume = 0;    // filament volume of all print moves, mm³
+  double print_length = 0;        // mm
+  Eigen::Vector3d lo, hi;         // bounding box of the beads, mm
+};
+
+// Eq. 12 backwards: the bead thickness τ = V / (s_d · Δs) that a filament volume V (mm³)
+// makes over a path length Δs (mm) at width s_d (mm).
+double volume_thickness(double volume, double width, double length);
+
+// @param moves the plan as parse_gstar reads it
+// @throw InputError when a print move deposits before any `;LAYER:` line
+PlanSamples sample_plan(const std::vector<post::Move>& moves, const SamplingOptions& options);
+
+}  // namespace isolayer::verify

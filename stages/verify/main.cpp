@@ -1,0 +1,57 @@
+// isolayer-verify post.h5 field.h5 -o verify.h5: the plan judged from print.gcode (beside
+// post.h5) and the part's mesh (field.h5) alone, the way the printer will run it. A plan that
+// fails the [verify] thresholds is written and reported, and ends with exit status 3 unless
+// verify.accept is set.
+#include <fstream>
+#include <sstream>
+
+#include "error.h"
+#include "field_io.h"
+#include "gstar_code.h"
+#include "log.h"
+#include "post_io.h"
+#include "stage_cli.h"
+#include "verify.h"
+#include "verify_io.h"
+#include "verify_params.h"
+
+using namespace isolayer;
+
+namespace {
+
+std::string read_text(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string() + ": cannot be read (is the post stage's output beside post.h5?)");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void run(const StageContext& ctx) {
+  const verify::VerifyOptions o = verify::options_from(ctx.params, ctx.process);
+  const std::filesystem::path gcode = ctx.inputs.at(0).parent_path() / post::kGStarFile;
+  const std::vector<post::Move> moves = post::parse_gstar(read_text(gcode), gcode.string());
+  const field::FieldResult field = field::read_field(ctx.inputs.at(1));
+  const verify::VerifyResult r = verify::verify_plan(moves, field.mesh, o);
+  const bool accept = ctx.params.boolean("accept");
+  verify::write_verify(ctx.output, r, verify::report(r, accept, post::kGStarFile), ctx.provenance());
+  if (r.passed()) {
+    log_line("the plan passes verification");
+    return;
+  }
+  std::string why;
+  for (const auto& f : r.failures) why += "\n  - " + f;
+  if (accept) {
+    log_line("warning: the plan fails verification and is accepted (verify.accept = true):" + why);
+    return;
+  }
+  throw PlanRejected(gcode.string() + " fails verification (verify.accept=true keeps it anyway):" + why);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const StageProgram program{"verify", "the plan verified from print.gcode and the part's mesh: volume, coverage, beads outside, unsupported beads, head collisions",
+                             {"POST.h5", "FIELD.h5"}, verify::param_specs(), run};
+  return stage_main(argc, argv, program);
+}

@@ -1,0 +1,111 @@
+#pragma once
+// The verification stage's algorithm: a plan judged the way the printer will run it, from its
+// G*-code and the part's mesh alone, never from the planner's internals. From bead samples along
+// every print move (width s_d, thickness from the filament by Eq. 12) it measures
+//  - the deposited volume against the part's volume;
+//  - coverage: the share of the part's interior within reach of a bead;
+//  - bead samples whose centre lies outside the part;
+//  - unsupported bead edges: no material printed in an earlier `;LAYER:` block (nor the build
+//    plate) below the edge inside the cone that the HT threshold of Eq. 1 allows about the
+//    nozzle axis (half-angle acos(1 / HT): 48.2° for HT = 1.5), the same test on planar layers
+//    of thickness τ0 with a vertical nozzle for comparison;
+//  - head collisions: the nozzle cone above the tip against material of earlier blocks and
+//    against the build plate (z = 0), at every bead sample and along every travel.
+// All on one voxel grid: a voxel is a bead's where its centre lies in the bead's box, and holds
+// the print-order index of the first bead sample that filled it.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "bead_samples.h"
+#include "mesh.h"
+#include "voxel_grid.h"
+
+namespace isolayer::verify {
+
+class SolidColumns;
+
+// The printhead as the verifier sees it: a cone about the nozzle axis above the tip.
+struct HeadCone {
+  double tip_radius = 0.5;   // mm, at the tip
+  double half_angle = 0.5235987755982988;  // rad (30°)
+  double length = 10;        // mm along the axis
+};
+
+// What a plan must meet to pass.
+struct VerifyThresholds {
+  double min_volume_ratio = 0.95;   // deposited / part volume
+  double max_volume_ratio = 1.05;
+  double min_coverage = 0.97;       // share of interior voxels within reach of a bead
+  double max_outside = 0.005;       // share of bead samples outside the part
+  double max_unsupported_ratio = 0.1;  // of the planar baseline's unsupported area
+  double unsupported_floor = 5;     // mm², allowed whatever the baseline
+  std::size_t max_collisions = 0;   // head poses hitting material or the plate
+};
+
+struct VerifyOptions {
+  SamplingOptions sampling;
+  double voxel = 0.25;              // mm
+  std::size_t max_voxels = 200'000'000;
+  double reach = 0;                 // mm: an interior point this close to a bead (max-norm, in whole voxels) is covered
+  double outside_tolerance = 0.25;  // mm: a bead centre farther than this outside the part is outside; at least 0.87 voxel
+  double ht_threshold = 1.5;        // Eq. 1
+  double planar_layer = 0.5;        // τ0 of the planar baseline, mm; 0: none
+  HeadCone head;
+  double collision_tolerance = 0.25;  // mm the head cone is shrunk by: contact closer than this is not a collision
+  VerifyThresholds thresholds;
+};
+
+// Where the plan goes wrong, per `;LAYER:` block (aligned with PlanSamples::blocks).
+struct BlockFigures {
+  std::size_t samples = 0, outside = 0, collisions = 0;
+  double unsupported_area = 0;  // mm²
+  Eigen::Vector3d unsupported_at = Eigen::Vector3d::Zero(), outside_at = Eigen::Vector3d::Zero(),
+                  collision_at = Eigen::Vector3d::Zero();  // the first such place in print order
+};
+
+struct UncoveredRegion {
+  double volume = 0;  // mm³
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero(), lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+};
+
+struct Points {
+  std::vector<Eigen::Vector3d> at;
+  std::vector<std::int32_t> block;
+};
+
+struct VerifyResult {
+  double voxel = 0;
+  double part_volume = 0, deposited_volume = 0, volume_ratio = 0;
+  std::size_t interior_voxels = 0, covered_voxels = 0;
+  double coverage = 0;
+  std::size_t samples = 0, outside_samples = 0;
+  double fraction_outside = 0;
+  double unsupported_area = 0;          // mm², bead footprint by half-beads
+  std::size_t unsupported_edges = 0, edges = 0;
+  double planar_unsupported_area = 0;   // mm², planar layers of planar_layer
+  std::size_t planar_layers = 0;
+  std::size_t head_poses = 0, material_collisions = 0, plate_collisions = 0;
+  std::vector<Block> blocks;
+  std::vector<BlockFigures> block_figures;
+  Points unsupported, outside, collisions;
+  std::vector<UncoveredRegion> uncovered;  // largest first, at most 10
+  double unsupported_limit = 0;            // mm², what the thresholds allowed
+  std::vector<std::string> failures;       // one line each, naming the worst place
+  bool passed() const { return failures.empty(); }
+};
+
+// @param moves the plan, as parse_gstar reads print.gcode
+// @param part  the part as the plan's frame holds it (field.h5's mesh): closed, outward-oriented, mm
+// @throw InputError when the grid would be too large (see VerifyOptions::max_voxels)
+VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMesh& part, const VerifyOptions& options);
+
+// The volume a closed outward-oriented surface encloses (divergence theorem), mm³.
+double enclosed_volume(const TriangleMesh& surface);
+
+// The unsupported area of planar layers of thickness `layer` with a vertical nozzle, by the
+// verifier's support cone, on the columns of `frame`. Also returns the number of layers.
+double planar_unsupported_area(const SolidColumns& columns, const GridFrame& frame, double height, double layer,
+                               double tan_support, std::size_t& layers);
+
+}  // namespace isolayer::verify

@@ -1,0 +1,257 @@
+// The verifier on synthetic plans with known answers: a perfect cylinder plan passes; a plan
+// missing a layer, with a bead in the air, with a bead outside the part, or driving the nozzle
+// cone into the plate or into printed material fails, naming the place; the voxel kernels
+// (interior by columns, the min-pyramid's cone queries) against brute force; the planar
+// baseline on a shape whose overhang is known.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+#include <random>
+
+#include "gstar_code.h"
+#include "shapes.h"
+#include "solid_columns.h"
+#include "verify.h"
+#include "voxel_grid.h"
+
+using namespace isolayer;
+using namespace isolayer::verify;
+using post::Move;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kWidth = 1.0, kLayer = 0.5, kFilament = 1.75;
+
+// Builds G*-code moves: layer marks, travels and print moves with E by Eq. 12.
+struct PlanBuilder {
+  std::vector<Move> moves;
+  double e = 0;
+  Eigen::Vector3d at = Eigen::Vector3d::Zero();
+  int blocks = 0;
+
+  void layer(double delta) {
+    Move m;
+    m.kind = Move::Kind::Layer;
+    m.layer.order = blocks++;
+    m.layer.delta = delta;
+    m.layer.patch = m.layer.order;
+    m.line = moves.size() + 1;
+    moves.push_back(m);
+  }
+  void travel(const Eigen::Vector3d& p, const Eigen::Vector3d& axis = Eigen::Vector3d::UnitZ()) {
+    Move m;
+    m.kind = Move::Kind::Travel;
+    m.tip = p, m.axis = axis.normalized(), m.line = moves.size() + 1;
+    moves.push_back(m);
+    at = p;
+  }
+  // A print move to p depositing a bead of thickness `tau` (Eq. 12).
+  void print(const Eigen::Vector3d& p, double tau, const Eigen::Vector3d& axis = Eigen::Vector3d::UnitZ()) {
+    const double length = (p - at).norm();
+    e += kWidth * tau * length / (kPi * 0.25 * kFilament * kFilament);
+    Move m;
+    m.kind = Move::Kind::Print;
+    m.tip = p, m.axis = axis.normalized(), m.e = e, m.feed = 1200, m.line = moves.size() + 1;
+    moves.push_back(m);
+    at = p;
+  }
+  // Concentric rings filling a disk of radius `radius` about (cx, cy) at tip height z.
+  void disk(double radius, double z, double tau, double cx = 0, double cy = 0,
+            const Eigen::Vector3d& axis = Eigen::Vector3d::UnitZ()) {
+    for (double r = radius - 0.5 * kWidth; r > 0; r -= kWidth) {
+      const int n = std::max(6, static_cast<int>(std::ceil(2 * kPi * r / 0.4)));
+      travel({cx + r, cy, z}, axis);
+      for (int i = 1; i <= n; ++i) print({cx + r * std::cos(2 * kPi * i / n), cy + r * std::sin(2 * kPi * i / n), z}, tau, axis);
+    }
+  }
+};
+
+// Planar layers of rings filling a solid of revolution with radius(z) at each layer's middle.
+PlanBuilder revolution_plan(const std::function<double(double)>& radius, double height, int skip_layer = -1) {
+  PlanBuilder b;
+  const int layers = static_cast<int>(std::round(height / kLayer));
+  for (int k = 0; k < layers; ++k) {
+    if (k == skip_layer) continue;
+    b.layer((k + 1) * kLayer);
+    b.disk(radius((k + 0.5) * kLayer), (k + 1) * kLayer, kLayer);
+  }
+  return b;
+}
+
+VerifyOptions options() {
+  VerifyOptions o;
+  o.sampling.bead_width = kWidth;
+  o.sampling.filament_diameter = kFilament;
+  o.planar_layer = kLayer;
+  return o;
+}
+
+}  // namespace
+
+TEST(Verify, PerfectCylinderPlanPasses) {
+  const TriangleMesh part = test::cylinder(10, 10, 256, 4);
+  const PlanBuilder plan = revolution_plan([](double) { return 10.0; }, 10);
+  const VerifyResult r = verify_plan(plan.moves, part, options());
+  EXPECT_NEAR(r.volume_ratio, 1.0, 0.01);
+  EXPECT_GE(r.coverage, 0.99);
+  EXPECT_EQ(r.outside_samples, 0u);
+  EXPECT_EQ(r.unsupported_area, 0.0);
+  EXPECT_EQ(r.material_collisions + r.plate_collisions, 0u);
+  EXPECT_NEAR(r.planar_unsupported_area, 0.0, 1e-9);  // a cylinder needs no support when sliced flat
+  EXPECT_TRUE(r.passed()) << (r.failures.empty() ? "" : r.failures.front());
+  EXPECT_NEAR(r.part_volume, kPi * 100 * 10, 0.01 * kPi * 1000);
+}
+
+TEST(Verify, MissingLayerFailsWithTheLayerAboveNamed) {
+  const TriangleMesh part = test::cylinder(10, 10, 256, 4);
+  const PlanBuilder plan = revolution_plan([](double) { return 10.0; }, 10, 8);
+  const VerifyResult r = verify_plan(plan.moves, part, options());
+  EXPECT_NEAR(r.volume_ratio, 19.0 / 20, 0.01);
+  EXPECT_LT(r.coverage, 0.97);
+  // The layer above the gap has nothing within reach below it: its whole footprint is unsupported.
+  EXPECT_NEAR(r.unsupported_area, kPi * 100, 0.05 * kPi * 100);
+  ASSERT_FALSE(r.passed());
+  // Blocks are numbered by the ;LAYER: value: the ninth layer (k = 8) is missing, the next one
+  // (block order 8, the tenth layer) is the one without support.
+  bool named = false;
+  for (const auto& f : r.failures) named = named || (f.find("unsupported") != std::string::npos && f.find("layer 8 ") != std::string::npos);
+  EXPECT_TRUE(named) << r.failures.back();
+  ASSERT_FALSE(r.uncovered.empty());
+  EXPECT_NEAR(r.uncovered.front().centre.z(), 4.25, 0.3);  // the missing slab, z 4 to 4.5
+}
+
+TEST(Verify, BeadInTheAirIsUnsupportedAndOutside) {
+  const TriangleMesh part = test::cylinder(10, 10, 256, 4);
+  PlanBuilder plan = revolution_plan([](double) { return 10.0; }, 10);
+  plan.layer(20);
+  plan.travel({-5, 0, 15});
+  plan.print({5, 0, 15}, kLayer);  // 10 mm of bead 5 mm above the top
+  const VerifyResult r = verify_plan(plan.moves, part, options());
+  EXPECT_NEAR(r.unsupported_area, 10 * kWidth, 0.5);
+  EXPECT_EQ(r.outside_samples, 20u);  // 10 mm at 0.5 mm samples
+  EXPECT_FALSE(r.passed());
+}
+
+TEST(Verify, BeadOutsideThePartIsCounted) {
+  const TriangleMesh part = test::cylinder(10, 10, 256, 4);
+  PlanBuilder plan = revolution_plan([](double) { return 10.0; }, 10);
+  plan.layer(30);
+  plan.travel({0, 0, 25});  // up and over, then down beside the part, beyond the head cone's reach
+  plan.travel({17, -5, 25});
+  plan.travel({17, -5, kLayer});
+  plan.print({17, 5, kLayer}, kLayer);  // on the plate, 7 mm beside the part
+  VerifyOptions o = options();
+  o.thresholds.max_outside = 0.001;  // 20 samples of about 12 600 is 0.16 %
+  const VerifyResult r = verify_plan(plan.moves, part, o);
+  EXPECT_EQ(r.outside_samples, 20u);
+  EXPECT_EQ(r.unsupported_area, 0.0);  // the plate holds it
+  EXPECT_NEAR(r.fraction_outside, 20.0 / double(r.samples), 1e-12);
+  ASSERT_EQ(r.failures.size(), 1u);
+  EXPECT_NE(r.failures.front().find("outside"), std::string::npos) << r.failures.front();
+}
+
+TEST(Verify, TiltedConeUnderThePlateIsACollision) {
+  const TriangleMesh part = test::cylinder(10, 10, 256, 4);
+  PlanBuilder plan = revolution_plan([](double) { return 10.0; }, 0.5);
+  // The first layer again with the axis 75° from vertical: the 30° cone dips under z = 0.
+  const Eigen::Vector3d tilted(std::sin(75 * kPi / 180), 0, std::cos(75 * kPi / 180));
+  plan.layer(0.5);
+  plan.travel({0, -3, kLayer}, tilted);
+  plan.print({0, 3, kLayer}, 0.01, tilted);
+  const VerifyResult r = verify_plan(plan.moves, part, options());
+  EXPECT_GT(r.plate_collisions, 0u);
+  EXPECT_FALSE(r.passed());
+}
+
+// The collision issue's analytic case: a column printed first, then a ring beside it printed
+// with the axis leaning towards the column (the cone reaches it) or vertical (clear).
+TEST(Verify, LeaningAxisBesideAColumnHitsAndVerticalIsClear) {
+  // The ring's strokes 7.5 mm and more from the column: beyond the vertical cone's 6.3 mm reach.
+  const TriangleMesh part = test::combined(test::cylinder(2, 10, 64, 4), test::box(9, -3, 0, 13, 3, 0.5));
+  for (const bool lean : {true, false}) {
+    PlanBuilder plan;
+    for (int k = 0; k < 20; ++k) {
+      plan.layer((k + 1) * kLayer);
+      plan.disk(2, (k + 1) * kLayer, kLayer);
+    }
+    const Eigen::Vector3d axis = lean ? Eigen::Vector3d(-1, 0, 1) : Eigen::Vector3d::UnitZ();  // 45° towards the column
+    plan.layer(100);
+    plan.travel({0, 0, 25});  // up from the column's top first
+    for (double x = 9.5; x < 13; x += 1) {
+      plan.travel({x, -2.5, kLayer}, axis);
+      plan.print({x, 2.5, kLayer}, kLayer, axis);
+    }
+    VerifyOptions o = options();
+    const VerifyResult r = verify_plan(plan.moves, part, o);
+    if (lean)
+      EXPECT_GT(r.material_collisions, 0u);
+    else
+      EXPECT_EQ(r.material_collisions, 0u);
+  }
+}
+
+TEST(SolidColumns, CylinderInteriorIsInsideTheRadius) {
+  const TriangleMesh part = test::cylinder(5, 4, 512, 2);
+  const GridFrame f = frame_around({-6, -6, -1}, {6, 6, 5}, 0.25, 0, 1u << 24);
+  const SolidColumns columns(part, f);
+  const auto inside = columns.interior();
+  std::size_t wrong = 0;
+  for (int k = 0; k < f.dims[2]; ++k)
+    for (int j = 0; j < f.dims[1]; ++j)
+      for (int i = 0; i < f.dims[0]; ++i) {
+        const Eigen::Vector3d c = f.centre(i, j, k);
+        const double r = std::hypot(c.x(), c.y());
+        if (std::abs(r - 5) < 0.01 || std::abs(c.z()) < 1e-9 || std::abs(c.z() - 4) < 1e-9) continue;
+        const bool expected = r < 5 && c.z() > 0 && c.z() < 4;
+        wrong += inside[f.index(i, j, k)] != expected;
+      }
+  EXPECT_EQ(wrong, 0u);
+}
+
+TEST(MinPyramid, ConeQueriesMatchBruteForce) {
+  GridFrame f;
+  f.voxel = 0.5;
+  f.dims = {23, 17, 29};
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> value(0, 2000);
+  std::vector<std::int32_t> values(f.size(), MinPyramid::kEmpty);
+  for (auto& v : values)
+    if (value(rng) < 100) v = value(rng);
+  const MinPyramid pyramid(f, values);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int q = 0; q < 300; ++q) {
+    Cone c;
+    c.apex = Eigen::Vector3d(5.5 + 5 * u(rng), 4 + 4 * u(rng), 7 + 7 * u(rng));
+    c.axis = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+    c.r0 = 0.5 * (1 + u(rng));
+    c.tan_half = 0.6 * (1 + u(rng));
+    c.length = 3 * (1 + u(rng));
+    const std::int32_t limit = value(rng);
+    bool brute = false;
+    for (int k = 0; k < f.dims[2] && !brute; ++k)
+      for (int j = 0; j < f.dims[1] && !brute; ++j)
+        for (int i = 0; i < f.dims[0] && !brute; ++i)
+          brute = values[f.index(i, j, k)] < limit && c.contains(f.centre(i, j, k));
+    EXPECT_EQ(pyramid.any_below(c, limit), brute) << "query " << q;
+  }
+}
+
+// A stem of radius 5 under a cap of radius 10: sliced flat, the cap's underside is unsupported
+// but for the ring the support cone reaches from the stem.
+TEST(Verify, PlanarBaselineFindsTheCapsUnderside) {
+  const TriangleMesh part = test::revolve({{0, 0}, {5, 0}, {5, 10}, {10, 10}, {10, 12}, {0, 12}}, 256);
+  const double voxel = 0.25;
+  const GridFrame f = frame_around({-11, -11, 0}, {11, 11, 12}, voxel, 2, 1u << 26);
+  const SolidColumns columns(part, f);
+  std::size_t layers = 0;
+  const double tan_support = std::tan(std::acos(1 / 1.5));
+  const double area = planar_unsupported_area(columns, f, 12, kLayer, tan_support, layers);
+  const double r0 = 0.8660254037844386 * voxel;
+  const double reach = r0 + (kLayer + r0) * tan_support;
+  const double expected = kPi * (100 - (5 + reach) * (5 + reach));
+  EXPECT_EQ(layers, 24u);
+  EXPECT_NEAR(area, expected, 0.05 * expected);
+}
