@@ -18,10 +18,11 @@ double min_angle_deg(const Points2& v, const Eigen::Vector3i& t) {
 }
 
 nlohmann::json fill_report(const std::vector<FilledLevelPatch>& patches) {
-  std::size_t triangles = 0, good = 0, circle = 0;
+  std::size_t triangles = 0, good = 0, circle = 0, holed = 0;
   double worst = 180;
   for (const auto& p : patches) {
-    circle += p.patch.flattening == Flattening::CircleMap;
+    circle += p.patch.flattening != Flattening::Projection;
+    holed += p.patch.flattening == Flattening::HoledDiskMap;
     for (Eigen::Index f = 0; f < p.patch.planar.triangles.rows(); ++f) {
       const double a = min_angle_deg(p.patch.planar.vertices, p.patch.planar.triangles.row(f).transpose());
       worst = std::min(worst, a);
@@ -33,6 +34,7 @@ nlohmann::json fill_report(const std::vector<FilledLevelPatch>& patches) {
   j["fill"] = {{"patches", patches.size()},
                {"triangles", triangles},
                {"non_simple_projections", circle},
+               {"non_simple_projections_with_holes", holed},
                {"min_angle_deg", worst},
                {"fraction_min_angle_20", triangles ? static_cast<double>(good) / static_cast<double>(triangles) : 1.0}};
   return j;
@@ -68,7 +70,8 @@ void write_fill(const std::filesystem::path& path, const std::vector<FilledLevel
   h5::Writer w(path, "fill");
   w.write("patches/level", level, "level index (into contours.h5 levels) of each layer patch");
   w.write("patches/delta", delta, "iso-level δ of each patch", "mm");
-  w.write("patches/flattening", flattening, "0: projection along d_p (Eq. 6); 1: injective map of the loop to a circle");
+  w.write("patches/flattening", flattening, "0: projection along d_p (Eq. 6); 1: injective map of the loop to a circle; "
+          "2: injective map of a patch with holes to a disk with circular holes");
   w.write("patches/frame", std::span<const double>(frames), {patches.size(), 12},
           "PCA frame of the resampled loops: centroid (mm), d1, d2, d_p (unit)");
   w.write_csr("mesh2d/vertices", xy, 2, v_off, "planar mesh vertices in the patch's (d1, d2) plane, patch by patch", "mm");

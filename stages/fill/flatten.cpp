@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -39,6 +40,92 @@ bool point_inside(const Points2& poly, const Eigen::Vector2d& p) {
     if ((yi > p.y()) != (yj > p.y()) && p.x() < (poly(j, 0) - poly(i, 0)) * (p.y() - yi) / (yj - yi) + poly(i, 0)) in = !in;
   }
   return in;
+}
+
+
+// Arc length (along the chords) at each point of a closed 3D loop; `perimeter` the total.
+std::vector<double> chord_arc_length(const Points3& loop, double& perimeter) {
+  std::vector<double> s(static_cast<std::size_t>(loop.rows()));
+  perimeter = 0;
+  for (Eigen::Index i = 0; i < loop.rows(); ++i) {
+    s[static_cast<std::size_t>(i)] = perimeter;
+    perimeter += (loop.row((i + 1) % loop.rows()) - loop.row(i)).norm();
+  }
+  return s;
+}
+
+// The loop's points on a circle at angles proportional to their arc length (injective: the
+// angles increase strictly), from angle `phase`, counter-clockwise or clockwise.
+Points2 circle_by_arc_length(const std::vector<double>& s, double perimeter, const Eigen::Vector2d& centre, double radius,
+                             double phase, bool clockwise) {
+  Points2 p(static_cast<Eigen::Index>(s.size()), 2);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double a = phase + (clockwise ? -1 : 1) * 2 * std::numbers::pi * s[i] / perimeter;
+    p.row(static_cast<Eigen::Index>(i)) << centre.x() + radius * std::cos(a), centre.y() + radius * std::sin(a);
+  }
+  return p;
+}
+
+// Where a point of a hole falls in the outer loop's disk: the inverse-distance (Shepard)
+// combination of the outer points' circle images, a convex combination, so strictly inside
+// the circle's polygon; near a stretch of the loop it falls near that stretch's image. The
+// distance counts what lies off the hole's own plane (normal n) kOffPlane times over: on a
+// sheet folded over itself the other layer of the fold is near in space but far on the
+// sheet, and it is off the plane the hole lies in.
+// (Weights 1/d², off-plane distance ×10: of 1/d² and 1/d³ by ×1, ×4 and ×10, the choice
+// with the fewest folds and the best 3D triangles on the folded test plates.)
+constexpr double kOffPlane = 10, kPower = 2;
+Eigen::Vector2d disk_image(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Points3& outer, const Points2& circle) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  double total = 0;
+  for (Eigen::Index i = 0; i < outer.rows(); ++i) {
+    const Eigen::Vector3d d = outer.row(i).transpose() - x;
+    const double off = d.dot(n), d2 = d.squaredNorm() + (kOffPlane * kOffPlane - 1) * off * off;
+    if (d2 == 0) return circle.row(i).transpose();
+    const double w = std::pow(d2, -0.5 * kPower);
+    sum += w * circle.row(i).transpose();
+    total += w;
+  }
+  return sum / total;
+}
+
+
+struct Disc {
+  Eigen::Vector2d centre;
+  double radius;
+};
+
+// Moves the discs (holes) until each lies inside the circle of radius R about the origin and
+// apart from the others, with at least `gap` to spare everywhere: Gauss-Seidel projections
+// onto the violated constraints, in a fixed order (deterministic). False if they do not fit
+// within the iterations.
+bool separate(std::vector<Disc>& discs, double R, double gap) {
+  const auto inside = [&](Disc& d) {
+    const double room = R - d.radius - gap;
+    if (room <= 0) return false;
+    if (const double n = d.centre.norm(); n > room) d.centre *= room / n;
+    return true;
+  };
+  for (int iteration = 0; iteration < 500; ++iteration) {
+    bool overlap = false;
+    for (Disc& d : discs)
+      if (!inside(d)) return false;
+    for (std::size_t i = 0; i < discs.size(); ++i)
+      for (std::size_t j = i + 1; j < discs.size(); ++j) {
+        Eigen::Vector2d u = discs[j].centre - discs[i].centre;
+        const double need = discs[i].radius + discs[j].radius + gap, dist = u.norm();
+        if (dist >= need) continue;
+        overlap = true;
+        // Coincident centres: part them along a direction fixed by the pair's indices.
+        const double a = static_cast<double>(i * 7 + j * 13);
+        u = dist > 1e-12 * need ? Eigen::Vector2d(u / dist) : Eigen::Vector2d(std::cos(a), std::sin(a));
+        const double push = 0.5 * (need - dist) * 1.01;  // a little over, so the loop ends
+        discs[i].centre -= push * u;
+        discs[j].centre += push * u;
+      }
+    if (!overlap) return true;  // nothing moved since the discs were brought inside
+  }
+  return false;
 }
 
 }  // namespace
@@ -101,24 +188,58 @@ FlatPatch flatten(const std::vector<Points3>& loops, const PrincipalFrame& frame
     out.polygon.loops.push_back(std::move(p));
   }
   if (is_valid_polygon(out.polygon)) return out;
-  if (loops.size() > 1)
-    throw std::runtime_error("the projection of a patch with " + std::to_string(loops.size() - 1) +
-                             " holes along its PCA direction is not simple, and no injective flattening of such a patch is implemented");
-  // The loop's points are evenly spaced by arc length: map them to a circle of the same
-  // perimeter at equal angles (counter-clockwise, as the outer loop must be).
-  const Points3& loop = loops.front();
+
+  // The loops' points are evenly spaced by arc length: the outer loop goes to a circle of the
+  // same perimeter at angles proportional to arc length (counter-clockwise, as the outer
+  // loop must be), so boundary edges keep their 3D length and the Delaunay target edge its
+  // meaning.
+  const Points3& outer = loops.front();
   double perimeter = 0;
-  for (Eigen::Index i = 0; i < loop.rows(); ++i) perimeter += (loop.row((i + 1) % loop.rows()) - loop.row(i)).norm();
-  const double r = perimeter / (2 * std::numbers::pi);
-  Points2& p = out.polygon.loops.front();
-  double s = 0;
-  for (Eigen::Index i = 0; i < loop.rows(); ++i) {
-    const double a = 2 * std::numbers::pi * s / perimeter;
-    p.row(i) << r * std::cos(a), r * std::sin(a);
-    s += (loop.row((i + 1) % loop.rows()) - loop.row(i)).norm();
-  }
+  const std::vector<double> s = chord_arc_length(outer, perimeter);
+  const double R = perimeter / (2 * std::numbers::pi);
+  out.polygon.loops.front() = circle_by_arc_length(s, perimeter, Eigen::Vector2d::Zero(), R, 0, false);
   out.method = Flattening::CircleMap;
-  return out;
+  if (loops.size() == 1) return out;
+
+  // Holes: circles of their own perimeter, clockwise, centred at their centroid's image and
+  // turned so that their points face their own images (the circular mean of the angle each
+  // point would need), so a hole's side near a stretch of the outer loop faces that stretch.
+  out.method = Flattening::HoledDiskMap;
+  const Points2& circle = out.polygon.loops.front();
+  const std::size_t holes = loops.size() - 1;
+  std::vector<Disc> placed(holes);
+  std::vector<std::vector<double>> hole_s(holes);
+  std::vector<double> hole_perimeter(holes), phase(holes);
+  double spacing = perimeter, points = static_cast<double>(outer.rows());
+  for (std::size_t h = 0; h < holes; ++h) {
+    const Points3& loop = loops[h + 1];
+    hole_s[h] = chord_arc_length(loop, hole_perimeter[h]);
+    spacing += hole_perimeter[h], points += static_cast<double>(loop.rows());
+    const PrincipalFrame own_frame = principal_frame(loop);
+    placed[h] = {disk_image(own_frame.centroid, own_frame.dp, outer, circle), hole_perimeter[h] / (2 * std::numbers::pi)};
+    std::complex<double> turn = 0;
+    for (Eigen::Index i = 0; i < loop.rows(); ++i) {
+      const Eigen::Vector2d d = disk_image(loop.row(i).transpose(), own_frame.dp, outer, circle) - placed[h].centre;
+      const double own = -2 * std::numbers::pi * hole_s[h][static_cast<std::size_t>(i)] / hole_perimeter[h];
+      if (d.norm() > 0) turn += std::polar(1.0, std::atan2(d.y(), d.x()) - own);
+    }
+    phase[h] = std::abs(turn) > 0 ? std::arg(turn) : 0;
+  }
+  spacing /= points;
+  // Make room: push the holes apart and inside by a point spacing (so at least a triangle
+  // fits between two loops), shrinking them all together only when they do not fit.
+  for (double scale = 1; scale > 1e-3; scale *= 0.85) {
+    std::vector<Disc> discs = placed;
+    for (Disc& d : discs) d.radius *= scale;
+    if (!separate(discs, R, spacing)) continue;
+    for (std::size_t h = 0; h < holes; ++h)
+      out.polygon.loops[h + 1] = circle_by_arc_length(hole_s[h], hole_perimeter[h], discs[h].centre, discs[h].radius, phase[h], true);
+    if (!is_valid_polygon(out.polygon)) continue;
+    out.hole_scale = scale;
+    return out;
+  }
+  throw std::runtime_error("the projection of a patch with " + std::to_string(holes) +
+                           " holes along its PCA direction is not simple, and its holes could not be placed inside the disk map of its outer loop");
 }
 
 }  // namespace isolayer::fill

@@ -37,13 +37,15 @@ void run(const StageContext& ctx) {
         patches[i].patch = fill::fill_patch(loops[i], dps[i], o);
       },
       [&](std::size_t i) { return "patch " + std::to_string(i) + " at δ = " + std::to_string(patches[i].delta); });
-  std::size_t circle = 0, triangles = 0;
+  std::size_t circle = 0, holed = 0, triangles = 0;
   for (const auto& p : patches) {
     circle += p.patch.flattening == fill::Flattening::CircleMap;
+    holed += p.patch.flattening == fill::Flattening::HoledDiskMap;
     triangles += static_cast<std::size_t>(p.patch.planar.triangles.rows());
   }
   log_line(std::to_string(patches.size()) + " patches, " + std::to_string(triangles) + " triangles, " +
-           std::to_string(circle) + " non-simple projections mapped to a circle");
+           std::to_string(circle) + " non-simple projections mapped to a circle, " + std::to_string(holed) +
+           " with holes to a disk with circular holes");
   fill::write_fill(ctx.output, patches, ctx.provenance());
 }
 
