@@ -15,10 +15,13 @@
 #include <map>
 #include <numbers>
 
+#include "contours.h"
+#include "field.h"
 #include "fill.h"
 #include "flatten.h"
 #include "harmonic.h"
 #include "mesh_geometry.h"
+#include "mesh_io.h"
 
 using namespace isolayer;
 
@@ -302,4 +305,26 @@ TEST(FillFlatten, SimpleProjectionsAreKept) {
   const fill::FlatPatch f = fill::flatten(p.loops, frame);
   EXPECT_EQ(f.method, fill::Flattening::Projection);
   EXPECT_TRUE(fill::is_valid_polygon(f.polygon));
+}
+
+TEST(FillFlatten, PerforatedCapFillsEveryPatch) {
+  // tests/data/holes/perforated_cap.stl (its .scad beside it): the curved layers growing from
+  // the post into the cap cross the holes; one of them does not project simply.
+  const TriangleMesh m = read_solid(std::string(ISOLAYER_SOURCE_DIR) + "/tests/data/holes/perforated_cap.stl").mesh;
+  const field::FieldResult f = field::compute_field(m, {}, "perforated_cap");
+  const contours::FieldSurface s(f.mesh, f.delta, f.normals);
+  const auto levels = contours::compute_levels(s, contours::base_layer(f.mesh, f.base.l0.data), {});
+  int holed = 0, with_holes = 0;
+  for (const auto& l : levels)
+    for (const auto& patch : l.patches) {
+      std::vector<Points3> loops;
+      for (int i : patch.loops) loops.push_back(l.contour.loops[static_cast<std::size_t>(i)].points);
+      with_holes += loops.size() > 1;
+      const fill::FilledPatch filled = fill::fill_patch(loops, patch.frame.dp, {});  // threw before HoledDiskMap
+      holed += filled.flattening == fill::Flattening::HoledDiskMap;
+      const TriangleMesh layer = harmonic::harmonic_layer(filled.planar, filled.position, filled.on_boundary);
+      EXPECT_EQ(boundary_loops(layer, std::vector<bool>(static_cast<std::size_t>(layer.F.rows()), true)).count(), loops.size());
+    }
+  EXPECT_GE(with_holes, 4);  // patches with holes, as measured: 4 (the others lie between the holes)
+  EXPECT_GE(holed, 1);
 }
