@@ -67,12 +67,13 @@ def load_average():
     return [round(x, 2) for x in os.getloadavg()]
 
 
-def timed(cmd, what):
+def timed(cmd, what, ok=(0,)):
     """Runs cmd under GNU time: (wall s, peak MiB over the process and its children, CPU s
     (user + system), stdout). CPU time shows how much of the wall time other load took away.
-    A failure stops the benchmark: a table with a silently missing row would mislead."""
+    A failure stops the benchmark: a table with a silently missing row would mislead. `ok`:
+    the exit statuses that are not failures (3: a plan written that fails its verification)."""
     p = subprocess.run(["/usr/bin/time", "-f", "%e %M %U %S"] + cmd, capture_output=True, text=True)
-    if p.returncode != 0:
+    if p.returncode not in ok:
         raise SystemExit(f"bench: {what} failed (exit {p.returncode}):\n{p.stderr[-3000:]}")
     wall, kib, user, system = p.stderr.strip().splitlines()[-1].split()
     return float(wall), int(kib) / 1024.0, float(user) + float(system), p.stdout
@@ -93,7 +94,7 @@ def run_isolayer(bin_dir, mesh, out, sets=()):
     args = [os.path.join(bin_dir, "isolayer"), "run", mesh, "-o", out, "--force", "-q"]
     for s in sets:
         args += ["--set", s]
-    wall, peak, cpu, _ = timed(args, f"isolayer run {os.path.basename(mesh)} {' '.join(sets)}")
+    wall, peak, cpu, _ = timed(args, f"isolayer run {os.path.basename(mesh)} {' '.join(sets)}", ok=(0, 3))
     with open(os.path.join(out, "report.json")) as f:
         report = json.load(f)
     return {"file": os.path.basename(mesh), "faces_in": input_faces(mesh), "faces": report["model"]["faces"],

@@ -121,7 +121,8 @@ TEST_P(BadInputRunner, Run) {
   SCOPED_TRACE(c.file + ": " + c.what);
   const fs::path input = prepare(c);
   const fs::path out = output_dir() / "run";
-  const test::Run r = test::run_program("isolayer", {"run", input.string(), "-o", out.string(), "-q"},
+  // The plan of a repaired odd mesh is accepted whatever its verification says: this is about input.
+  const test::Run r = test::run_program("isolayer", {"run", input.string(), "-o", out.string(), "-q", "--set", "verify.accept=true"},
                                         {"SOURCE_DATE_EPOCH=1700000000"}, wrapper_for(c));
   EXPECT_EQ(r.status, c.status) << r.err;
   if (c.accepted) {

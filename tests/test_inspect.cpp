@@ -34,7 +34,7 @@ std::filesystem::path demo_run() {
     std::filesystem::create_directories(root);
     const int lock = ::open((root / "demo.lock").c_str(), O_CREAT | O_RDWR, 0644);
     ::flock(lock, LOCK_EX);
-    const auto r = test::run_program("isolayer", {"run", demo_part(), "-o", (root / "demo").string(), "-q"},
+    const auto r = test::run_program("isolayer", {"run", demo_part(), "-o", (root / "demo").string(), "-q", "--set", "verify.accept=true"},
                                      {"SOURCE_DATE_EPOCH=1700000000"});
     ::flock(lock, LOCK_UN);
     ::close(lock);
@@ -263,7 +263,7 @@ TEST(Sidecars, ParaViewLoadsEveryOneWithTheArtefactsValues) {
 
 TEST(Plots, ARunWithPlotsWritesThePictures) {
   const auto dir = demo_copy();
-  const auto r = test::run_program("isolayer", {"run", demo_part(), "-o", dir.string(), "-q", "--plots"},
+  const auto r = test::run_program("isolayer", {"run", demo_part(), "-o", dir.string(), "-q", "--plots", "--set", "verify.accept=true"},
                                    {"SOURCE_DATE_EPOCH=1700000000"});
   ASSERT_EQ(r.status, 0) << r.err;
   for (const char* png : {"ht_histograms.png", "thickness_per_layer.png", "layers.png", "field.png"}) {

@@ -29,8 +29,10 @@ const std::string kEpoch = "SOURCE_DATE_EPOCH=1700000000";
 // The embedded demo part: small, with a real overhang, every stage runs on it in seconds.
 std::string demo_part() { return std::string(ISOLAYER_SOURCE_DIR) + "/data/demo/mushroom.stl"; }
 
+// The demo's plan is accepted whatever its verification says: these tests are about the runner
+// (Runner.FailingVerification* is about the verdict).
 test::Run run_demo(const std::filesystem::path& out, std::vector<std::string> extra = {}) {
-  std::vector<std::string> args = {"run", demo_part(), "-o", out.string()};
+  std::vector<std::string> args = {"run", demo_part(), "-o", out.string(), "--set", "verify.accept=true"};
   args.insert(args.end(), extra.begin(), extra.end());
   return test::run_program("isolayer", args, {kEpoch});
 }
@@ -41,7 +43,7 @@ test::Run run_demo(const std::filesystem::path& out, std::vector<std::string> ex
 // Returns false when the run ended before that moment came.
 bool run_and_kill(const std::filesystem::path& out, const std::string& stage, std::chrono::milliseconds delay) {
   const std::string bin = std::string(ISOLAYER_BIN_DIR) + "/isolayer";
-  std::vector<std::string> args = {bin, "run", demo_part(), "-o", out.string()};
+  std::vector<std::string> args = {bin, "run", demo_part(), "-o", out.string(), "--set", "verify.accept=true"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -295,4 +297,35 @@ TEST(Runner, CurvedLayerStagesRefuseBadParametersAndMissingInputs) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("is a 'field' artefact, expected 'contours'"), std::string::npos) << r.err;
   EXPECT_EQ(test::files_in(dir).size(), test::files_in(out).size() + 0u) << "no partial outputs next to the run";
+}
+
+// A plan that fails its verification is written whole, reported, and ends the run with exit
+// status 3 and the reasons; again when the run is up to date, and from `isolayer verify DIR`;
+// verify.accept keeps it with exit 0. (The thresholds are set so that the demo must fail.)
+TEST(Runner, FailingVerificationExitsThreeWithTheReasons) {
+  const auto out = test::temp_dir("runner") / "strict";
+  const std::vector<std::string> strict = {"run", demo_part(), "-o", out.string(), "--set", "verify.max_volume_ratio=0.5",
+                                           "--set", "verify.min_volume_ratio=0.4"};
+  const auto first = test::run_program("isolayer", strict, {kEpoch});
+  ASSERT_EQ(first.status, 3) << first.err;
+  EXPECT_NE(first.err.find("deposited volume is"), std::string::npos) << first.err;
+  EXPECT_NE(first.err.find("fails verification"), std::string::npos) << first.err;
+  for (const char* f : {"print.gcode", "verify.h5", "report.json"}) EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  const auto report = nlohmann::json::parse(test::read_text(out / "report.json"));
+  EXPECT_EQ(report["verify"]["verdict"], "fail");
+  EXPECT_EQ(report["verify"]["accepted"], false);
+  EXPECT_GT(report["verify"]["volume_ratio"].get<double>(), 0.5);
+
+  const auto again = test::run_program("isolayer", strict, {kEpoch});
+  EXPECT_EQ(again.status, 3) << again.err;
+  EXPECT_NE(again.err.find("verify: up to date"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("deposited volume is"), std::string::npos) << again.err;
+
+  const auto alone = test::run_program("isolayer", {"verify", out.string(), "--set", "verify.max_volume_ratio=0.5",
+                                                    "--set", "verify.min_volume_ratio=0.4"});
+  EXPECT_EQ(alone.status, 3) << alone.err;
+  const auto lenient = test::run_program("isolayer", {"verify", out.string(), "--set", "verify.max_volume_ratio=0.5",
+                                                      "--set", "verify.min_volume_ratio=0.4", "--set", "verify.accept=true"});
+  EXPECT_EQ(lenient.status, 0) << lenient.err;
+  EXPECT_EQ(nlohmann::json::parse(test::read_text(out / "report.json"))["verify"]["accepted"], true);
 }

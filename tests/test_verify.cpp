@@ -105,12 +105,23 @@ TEST(Verify, PerfectCylinderPlanPasses) {
   EXPECT_NEAR(r.part_volume, kPi * 100 * 10, 0.01 * kPi * 1000);
 }
 
+TEST(Verify, MissingTopHalfIsUncovered) {
+  const TriangleMesh part = test::cylinder(10, 10, 256, 4);
+  const PlanBuilder plan = revolution_plan([](double) { return 10.0; }, 5);
+  const VerifyResult r = verify_plan(plan.moves, part, options());
+  EXPECT_NEAR(r.volume_ratio, 0.5, 0.01);
+  EXPECT_NEAR(r.coverage, 0.5, 0.03);
+  ASSERT_FALSE(r.uncovered.empty());
+  EXPECT_NEAR(r.uncovered.front().volume, kPi * 100 * 5, 0.1 * kPi * 500);  // less the voxels within reach of the top layer
+  EXPECT_NEAR(r.uncovered.front().centre.z(), 7.5, 0.2);
+  ASSERT_EQ(r.failures.size(), 2u);  // volume and coverage: what is printed is sound
+}
+
 TEST(Verify, MissingLayerFailsWithTheLayerAboveNamed) {
   const TriangleMesh part = test::cylinder(10, 10, 256, 4);
   const PlanBuilder plan = revolution_plan([](double) { return 10.0; }, 10, 8);
   const VerifyResult r = verify_plan(plan.moves, part, options());
   EXPECT_NEAR(r.volume_ratio, 19.0 / 20, 0.01);
-  EXPECT_LT(r.coverage, 0.97);
   // The layer above the gap has nothing within reach below it: its whole footprint is unsupported.
   EXPECT_NEAR(r.unsupported_area, kPi * 100, 0.05 * kPi * 100);
   ASSERT_FALSE(r.passed());
@@ -119,8 +130,6 @@ TEST(Verify, MissingLayerFailsWithTheLayerAboveNamed) {
   bool named = false;
   for (const auto& f : r.failures) named = named || (f.find("unsupported") != std::string::npos && f.find("layer 8 ") != std::string::npos);
   EXPECT_TRUE(named) << r.failures.back();
-  ASSERT_FALSE(r.uncovered.empty());
-  EXPECT_NEAR(r.uncovered.front().centre.z(), 4.25, 0.3);  // the missing slab, z 4 to 4.5
 }
 
 TEST(Verify, BeadInTheAirIsUnsupportedAndOutside) {
@@ -227,7 +236,7 @@ TEST(MinPyramid, ConeQueriesMatchBruteForce) {
     c.apex = Eigen::Vector3d(5.5 + 5 * u(rng), 4 + 4 * u(rng), 7 + 7 * u(rng));
     c.axis = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
     c.r0 = 0.5 * (1 + u(rng));
-    c.tan_half = 0.6 * (1 + u(rng));
+    c.set_half_angle_tangent(0.6 * (1 + u(rng)));
     c.length = 3 * (1 + u(rng));
     const std::int32_t limit = value(rng);
     bool brute = false;
@@ -247,10 +256,11 @@ TEST(Verify, PlanarBaselineFindsTheCapsUnderside) {
   const GridFrame f = frame_around({-11, -11, 0}, {11, 11, 12}, voxel, 2, 1u << 26);
   const SolidColumns columns(part, f);
   std::size_t layers = 0;
-  const double tan_support = std::tan(std::acos(1 / 1.5));
-  const double area = planar_unsupported_area(columns, f, 12, kLayer, tan_support, layers);
+  const SupportCone support{std::tan(std::acos(1 / 1.5)), voxel};
+  const double area = planar_unsupported_area(columns, columns.interior(), f, 12, kLayer, support, layers);
+  // The cone from the cap's first layer's top reaches the stem's top within this.
   const double r0 = 0.8660254037844386 * voxel;
-  const double reach = r0 + (kLayer + r0) * tan_support;
+  const double reach = r0 + (kLayer + voxel) * support.tan_half;
   const double expected = kPi * (100 - (5 + reach) * (5 + reach));
   EXPECT_EQ(layers, 24u);
   EXPECT_NEAR(area, expected, 0.05 * expected);

@@ -36,6 +36,15 @@ PlanSamples sample_plan(const std::vector<post::Move>& moves, const SamplingOpti
   bool have_pose = false;
   const auto block = [&] { return static_cast<std::int32_t>(out.blocks.size()) - 1; };
   const auto printed = [&] { return static_cast<std::int32_t>(out.beads.size()); };
+  // Poses of the head along a move from the current pose, at most head_spacing apart, its end included.
+  const auto head_poses = [&](const post::Move& m, bool travel) {
+    const double length = (m.tip - tip).norm();
+    const int n = std::max(1, static_cast<int>(std::ceil(length / o.head_spacing)));
+    for (int s = 1; s <= n; ++s) {
+      const double t = double(s) / n;
+      out.poses.push_back({(1 - t) * tip + t * m.tip, blend(axis, m.axis, t), block(), travel, m.line});
+    }
+  };
   for (const post::Move& m : moves) {
     switch (m.kind) {
       case post::Move::Kind::Layer: {
@@ -50,14 +59,7 @@ PlanSamples sample_plan(const std::vector<post::Move>& moves, const SamplingOpti
         e = m.e;
         break;
       case post::Move::Kind::Travel: {
-        if (have_pose) {
-          const double length = (m.tip - tip).norm();
-          const int n = std::max(1, static_cast<int>(std::ceil(length / o.travel_spacing)));
-          for (int s = 1; s <= n; ++s) {
-            const double t = double(s) / n;
-            out.poses.push_back({(1 - t) * tip + t * m.tip, blend(axis, m.axis, t), block(), true, m.line});
-          }
-        }
+        if (have_pose) head_poses(m, true);
         tip = m.tip, axis = m.axis, have_pose = true;
         break;
       }
@@ -88,7 +90,6 @@ PlanSamples sample_plan(const std::vector<post::Move>& moves, const SamplingOpti
             b.length = length / n;
             b.block = block();
             b.line = m.line;
-            out.poses.push_back({b.tip, b.axis, block(), false, m.line});
             out.beads.push_back(b);
             for (const Eigen::Vector3d& p : {b.tip, Eigen::Vector3d(b.tip - thickness * b.axis)}) {
               out.lo = out.lo.cwiseMin(p - 0.5 * o.bead_width * Eigen::Vector3d::Ones());
@@ -96,13 +97,9 @@ PlanSamples sample_plan(const std::vector<post::Move>& moves, const SamplingOpti
             }
           }
           out.blocks.back().end_sample = printed();
+          head_poses(m, false);
         } else if (have_pose && length > 0) {
-          // A G1 move that deposits nothing moves the head like a travel.
-          const int n = std::max(1, static_cast<int>(std::ceil(length / o.travel_spacing)));
-          for (int s = 1; s <= n; ++s) {
-            const double t = double(s) / n;
-            out.poses.push_back({(1 - t) * tip + t * m.tip, blend(axis, m.axis, t), block(), true, m.line});
-          }
+          head_poses(m, true);  // a G1 move that deposits nothing moves the head like a travel
         }
         tip = m.tip, axis = m.axis, e = m.e, have_pose = true;
         break;

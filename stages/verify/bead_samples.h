@@ -15,7 +15,7 @@ struct SamplingOptions {
   double bead_width = 1.0;         // s_d, mm
   double filament_diameter = 1.75; // 2 r_m, mm
   double spacing = 0.5;            // longest sample along a print move, mm
-  double travel_spacing = 1.0;     // between head checks along travels, mm
+  double head_spacing = 1.0;       // between head checks along print moves and travels, mm
 };
 
 // One `;LAYER:` block of the G*-code: a layer patch or a sub-layer pass (Fig. 18).
@@ -49,7 +49,7 @@ struct HeadPose {
 struct PlanSamples {
   std::vector<Block> blocks;
   std::vector<BeadSample> beads;  // in print order; a bead's index is its print order
-  std::vector<HeadPose> poses;    // along print moves (one per bead sample) and travels
+  std::vector<HeadPose> poses;    // along print moves and travels, head_spacing apart
   double deposited_volume = 0;    // filament volume of all print moves, mm³
   double print_length = 0;        // mm
   Eigen::Vector3d lo, hi;         // bounding box of the beads, mm

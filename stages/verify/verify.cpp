@@ -171,6 +171,16 @@ void judge(VerifyResult& r, const VerifyOptions& o) {
 
 }  // namespace
 
+Cone SupportCone::below(const Eigen::Vector3d& edge, const Eigen::Vector3d& down, double thickness) const {
+  Cone c;
+  c.apex = edge;
+  c.axis = down;
+  c.r0 = kHalfDiagonal * voxel;
+  c.set_half_angle_tangent(tan_half);
+  c.length = thickness + voxel;
+  return c;
+}
+
 double enclosed_volume(const TriangleMesh& s) {
   double v = 0;
   for (Eigen::Index f = 0; f < s.F.rows(); ++f) {
@@ -180,44 +190,45 @@ double enclosed_volume(const TriangleMesh& s) {
   return v / 6;
 }
 
-double planar_unsupported_area(const SolidColumns& columns, const GridFrame& f, double height, double layer,
-                               double tan_support, std::size_t& layers) {
+double planar_unsupported_area(const SolidColumns& columns, const std::vector<unsigned char>& interior,
+                               const GridFrame& f, double height, double layer,
+                               const SupportCone& support, std::size_t& layers) {
   layers = static_cast<std::size_t>(std::ceil(height / layer - 1e-9));
-  // The verifier's cone from a footprint point at the layer's top, depth τ0 plus the voxel
-  // tolerance, reaches the layer below within this horizontal distance.
-  const double r0 = kHalfDiagonal * f.voxel;
-  const double reach = r0 + (layer + r0) * tan_support;
-  const int n = static_cast<int>(std::ceil(reach / f.voxel));
-  std::vector<std::pair<int, int>> disk;
-  for (int dj = -n; dj <= n; ++dj)
-    for (int di = -n; di <= n; ++di)
-      if ((di * di + dj * dj) * f.voxel * f.voxel <= reach * reach) disk.emplace_back(di, dj);
+  // Planar layer k fills the interior between k·τ0 and (k + 1)·τ0: each interior voxel holds
+  // its layer's index, as the curved plan's voxels hold their print order.
+  std::vector<std::int32_t> layer_of(f.size(), MinPyramid::kEmpty);
+  for (int k = 0; k < f.dims[2]; ++k) {
+    const double z = f.origin.z() + k * f.voxel;
+    if (z <= 0) continue;
+    const auto index = static_cast<std::int32_t>(std::floor(z / layer));
+    for (int j = 0; j < f.dims[1]; ++j)
+      for (int i = 0; i < f.dims[0]; ++i)
+        if (interior[f.index(i, j, k)]) layer_of[f.index(i, j, k)] = index;
+  }
+  const MinPyramid material(f, std::move(layer_of));
+  // A footprint point of layer k at a column's centre, on the layer's top, is tested by the
+  // curved plan's cone where the column holds no material of layer k - 1 right below it
+  // (where it does, the cone holds it at its axis: supported).
   const std::size_t nc = std::size_t(f.dims[0]) * f.dims[1];
   std::vector<unsigned char> below(nc, 0), here(nc, 0);
-  std::size_t unsupported = 0;
+  std::vector<unsigned char> unsupported(nc, 0);
+  std::size_t count = 0;
   for (std::size_t k = 0; k < layers; ++k) {
     const double z = (double(k) + 0.5) * layer;
     tbb::parallel_for(0, f.dims[1], [&](int j) {
-      for (int i = 0; i < f.dims[0]; ++i) here[std::size_t(j) * f.dims[0] + i] = columns.inside(i, j, z);
+      for (int i = 0; i < f.dims[0]; ++i) {
+        const std::size_t at = std::size_t(j) * f.dims[0] + i;
+        here[at] = columns.inside(i, j, z);
+        unsupported[at] = 0;
+        if (k == 0 || !here[at] || below[at]) continue;
+        const Eigen::Vector3d top(f.origin.x() + i * f.voxel, f.origin.y() + j * f.voxel, (double(k) + 1) * layer);
+        unsupported[at] = !material.any_below(support.below(top, -Eigen::Vector3d::UnitZ(), layer), static_cast<std::int32_t>(k));
+      }
     });
-    if (k > 0)
-      for (int j = 0; j < f.dims[1]; ++j)
-        for (int i = 0; i < f.dims[0]; ++i) {
-          const std::size_t at = std::size_t(j) * f.dims[0] + i;
-          if (!here[at] || below[at]) continue;
-          bool supported = false;
-          for (const auto& [di, dj] : disk) {
-            const int a = i + di, b = j + dj;
-            if (a >= 0 && b >= 0 && a < f.dims[0] && b < f.dims[1] && below[std::size_t(b) * f.dims[0] + a]) {
-              supported = true;
-              break;
-            }
-          }
-          unsupported += !supported;
-        }
+    for (std::size_t at = 0; at < nc; ++at) count += unsupported[at];
     below.swap(here);
   }
-  return double(unsupported) * f.voxel * f.voxel;
+  return double(count) * f.voxel * f.voxel;
 }
 
 VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMesh& part, const VerifyOptions& o) {
@@ -235,24 +246,29 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
   const GridFrame frame = frame_around(lo, hi, o.voxel, 3, o.max_voxels);
   const SolidColumns columns(part, frame);
   const std::vector<unsigned char> interior = columns.interior();
+  const SupportCone support{std::tan(std::acos(1 / o.ht_threshold)), o.voxel};
+  // The planar baseline first: its grid is freed before the plan's is made.
+  if (o.planar_layer > 0)
+    r.planar_unsupported_area = planar_unsupported_area(columns, interior, frame, part.V.col(2).maxCoeff(), o.planar_layer,
+                                                        support, r.planar_layers);
   const MinPyramid printed(frame, rasterize_beads(plan, frame, o.sampling.bead_width));
 
-  // Coverage.
-  std::vector<unsigned char> mask(frame.size());
-  for (std::size_t i = 0; i < mask.size(); ++i) mask[i] = printed.values()[i] != MinPyramid::kEmpty;
-  const std::vector<unsigned char> covered = dilate(std::move(mask), frame, static_cast<int>(std::floor(o.reach / o.voxel + 1e-9)));
-  for (std::size_t i = 0; i < interior.size(); ++i) {
-    r.interior_voxels += interior[i];
-    r.covered_voxels += interior[i] && covered[i];
+  {  // Coverage.
+    std::vector<unsigned char> mask(frame.size());
+    for (std::size_t i = 0; i < mask.size(); ++i) mask[i] = printed.values()[i] != MinPyramid::kEmpty;
+    const std::vector<unsigned char> covered =
+        dilate(std::move(mask), frame, static_cast<int>(std::floor(o.reach / o.voxel + 1e-9)));
+    for (std::size_t i = 0; i < interior.size(); ++i) {
+      r.interior_voxels += interior[i];
+      r.covered_voxels += interior[i] && covered[i];
+    }
+    r.coverage = r.interior_voxels ? double(r.covered_voxels) / double(r.interior_voxels) : 0;
+    r.uncovered = uncovered_regions(interior, covered, frame);
   }
-  r.coverage = r.interior_voxels ? double(r.covered_voxels) / double(r.interior_voxels) : 0;
-  r.uncovered = uncovered_regions(interior, covered, frame);
 
   // Per bead sample: outside the part, and each edge's support.
   slice::SurfaceTrees trees;
   trees.add(part, 0);
-  const double tan_support = std::tan(std::acos(1 / o.ht_threshold));
-  const double r0 = kHalfDiagonal * o.voxel;
   const double width = o.sampling.bead_width;
   std::vector<unsigned char> outside(plan.beads.size(), 0), unsupported(2 * plan.beads.size(), 0);
   std::vector<Eigen::Vector3d> edge_at(2 * plan.beads.size());
@@ -264,12 +280,7 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
       outside[s] = std::sqrt(trees.nearest(c).squared_distance) > o.outside_tolerance;
     const std::int32_t before = plan.blocks[std::size_t(b.block)].first_sample;
     for (int side = 0; side < 2; ++side) {
-      Cone cone;
-      cone.apex = b.tip + (side ? 0.5 : -0.5) * width * b.across;
-      cone.axis = -b.axis;
-      cone.r0 = r0;
-      cone.tan_half = tan_support;
-      cone.length = b.thickness + r0;
+      const Cone cone = support.below(b.tip + (side ? 0.5 : -0.5) * width * b.across, -b.axis, b.thickness);
       edge_at[2 * s + side] = cone.apex;
       unsupported[2 * s + side] = !(cone.lowest_z() <= 0 || printed.any_below(cone, before));
     }
@@ -285,7 +296,7 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
     cone.apex = pose.tip;
     cone.axis = pose.axis;
     cone.r0 = std::max(0.0, o.head.tip_radius - o.collision_tolerance);
-    cone.tan_half = std::tan(o.head.half_angle);
+    cone.set_half_angle_tangent(std::tan(o.head.half_angle));
     cone.length = o.head.length;
     if (cone.lowest_z() < -o.collision_tolerance) {
       hit[p] = 2;
@@ -334,9 +345,6 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
     }
   }
 
-  if (o.planar_layer > 0)
-    r.planar_unsupported_area = planar_unsupported_area(columns, frame, part.V.col(2).maxCoeff(), o.planar_layer,
-                                                        tan_support, r.planar_layers);
   judge(r, o);
   return r;
 }

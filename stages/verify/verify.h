@@ -47,7 +47,7 @@ struct VerifyOptions {
   SamplingOptions sampling;
   double voxel = 0.25;              // mm
   std::size_t max_voxels = 200'000'000;
-  double reach = 0;                 // mm: an interior point this close to a bead (max-norm, in whole voxels) is covered
+  double reach = 0.25;              // mm: an interior point this close to a bead (max-norm, in whole voxels) is covered
   double outside_tolerance = 0.25;  // mm: a bead centre farther than this outside the part is outside; at least 0.87 voxel
   double ht_threshold = 1.5;        // Eq. 1
   double planar_layer = 0.5;        // τ0 of the planar baseline, mm; 0: none
@@ -103,9 +103,23 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
 // The volume a closed outward-oriented surface encloses (divergence theorem), mm³.
 double enclosed_volume(const TriangleMesh& surface);
 
-// The unsupported area of planar layers of thickness `layer` with a vertical nozzle, by the
-// verifier's support cone, on the columns of `frame`. Also returns the number of layers.
-double planar_unsupported_area(const SolidColumns& columns, const GridFrame& frame, double height, double layer,
-                               double tan_support, std::size_t& layers);
+// The cone below a bead's top edge inside which material printed earlier supports it: the
+// half-angle HT allows (Eq. 1: tan_half = tan(acos(1 / HT))), down to the bead's thickness;
+// with the voxel's tolerance, since material is seen by voxel centres: half a voxel's
+// diagonal wider at the apex, one voxel deeper (the highest voxel centre inside material lies
+// up to a voxel below its top).
+struct SupportCone {
+  double tan_half = 1.118033988749895;  // HT 1.5
+  double voxel = 0.25;                  // mm
+  Cone below(const Eigen::Vector3d& edge, const Eigen::Vector3d& down, double thickness) const;
+};
+
+// The unsupported area (mm²) of planar layers of thickness `layer` with a vertical nozzle, by
+// the same voxel test as a plan's beads: each footprint point of a layer, at the frame's column
+// centres on the layer's top, against the layers below. `interior`: columns.interior(). Also
+// returns the number of layers.
+double planar_unsupported_area(const SolidColumns& columns, const std::vector<unsigned char>& interior,
+                               const GridFrame& frame, double height, double layer,
+                               const SupportCone& support, std::size_t& layers);
 
 }  // namespace isolayer::verify

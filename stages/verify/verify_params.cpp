@@ -10,8 +10,8 @@ std::vector<ParamSpec> param_specs() {
   return {
       number_param("voxel_mm", 0.25, 0, 100, "mm", "voxel of the verifier's grid (beads, interior, printed material)", true),
       number_param("sample_spacing_mm", 0.5, 0, 100, "mm", "longest bead sample along a print move", true),
-      number_param("travel_spacing_mm", 1.0, 0, 100, "mm", "distance between head checks along travels", true),
-      number_param("reach_mm", 0.0, 0, 10, "mm", "an interior point this close to a bead (in whole voxels, max-norm) counts as covered"),
+      number_param("head_spacing_mm", 1.0, 0, 100, "mm", "distance between head checks along print moves and travels", true),
+      number_param("reach_mm", 0.25, 0, 10, "mm", "an interior point this close to a bead (in whole voxels, max-norm) counts as covered"),
       number_param("outside_tolerance_mm", 0.25, 0, 100, "mm",
                    "a bead sample's centre farther than this outside the part is outside (at least 0.87 voxel_mm)"),
       bool_param("planar_baseline", true, "also measure the unsupported area of planar layers of process.tau0_mm (the comparison)"),
@@ -36,7 +36,7 @@ VerifyOptions options_from(const Params& p, const Params& process) {
   o.sampling.bead_width = process.number("step_over_mm");
   o.sampling.filament_diameter = process.number("filament_diameter_mm");
   o.sampling.spacing = p.number("sample_spacing_mm");
-  o.sampling.travel_spacing = p.number("travel_spacing_mm");
+  o.sampling.head_spacing = p.number("head_spacing_mm");
   o.voxel = p.number("voxel_mm");
   o.reach = p.number("reach_mm");
   o.outside_tolerance = p.number("outside_tolerance_mm");

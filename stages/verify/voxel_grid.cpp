@@ -34,6 +34,11 @@ GridFrame frame_around(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, dou
   return f;
 }
 
+void Cone::set_half_angle_tangent(double t) {
+  tan_half = t;
+  cos_half = 1 / std::sqrt(1 + t * t);
+}
+
 bool Cone::contains(const Eigen::Vector3d& p) const {
   const Eigen::Vector3d d = p - apex;
   const double t = d.dot(axis);
@@ -48,10 +53,11 @@ bool Cone::may_touch(const Eigen::Vector3d& c, double radius) const {
   if (t < -radius || t > length + radius) return false;
   const double tc = std::clamp(t, 0.0, length);
   const double r = r0 + tc * tan_half;
-  const double radial = (d - t * axis).norm();
+  const double radial2 = (d - t * axis).squaredNorm();
+  if (radial2 <= r * r) return true;
   // The distance from a point beside the lateral surface to it is (radial - r)·cos(half-angle);
   // with the height clamped and the ends ignored this is never more than the true distance.
-  return (radial - r) / std::sqrt(1 + tan_half * tan_half) <= radius;
+  return (std::sqrt(radial2) - r) * cos_half <= radius;
 }
 
 double Cone::lowest_z() const {

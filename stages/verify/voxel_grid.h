@@ -41,8 +41,11 @@ struct Cone {
   Eigen::Vector3d apex = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // unit
   double r0 = 0;        // radius at the apex, mm
-  double tan_half = 0;  // tangent of the half-angle
+  double tan_half = 0;  // tangent of the half-angle (set with set_half_angle_tangent)
+  double cos_half = 1;  // its cosine
   double length = 0;    // mm
+  // Sets the radius-per-height and the half-angle's cosine together.
+  void set_half_angle_tangent(double tan_half);
   bool contains(const Eigen::Vector3d& p) const;
   // False only where no point within `radius` of `c` is in the cone (a conservative test).
   bool may_touch(const Eigen::Vector3d& c, double radius) const;

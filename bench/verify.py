@@ -1,0 +1,62 @@
+#!/usr/bin/python3
+"""The README's verification table: `isolayer run` on every model and test part, one at a time,
+and the verifier's figures from each run's report.json.
+
+    /usr/bin/python3 bench/verify.py [--build DIR] [--models DIR] [--keep DIR] [--set KEY=VALUE]... [MODEL ...]
+
+MODEL is a file name in --models (default ../shared/models) or a path. Prints one markdown row per
+model: layers, deposited volume over the part's, coverage, bead samples outside, unsupported bead
+area against planar slicing's, head collisions, verdict, the verify stage's time and the whole
+run's. A run that fails its verification (exit 3) is a row like any other; any other failure
+stops the script.
+"""
+import argparse
+import json
+import os
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run import ROOT, timed  # noqa: E402
+
+MODELS = ["bunny.obj", "kitten.obj", "y_branch.obj", "cow.obj", "ring.obj", "arch_ring.obj", "mushroom.obj",
+          "tilted_cylinder.obj", "overhang_t.obj", "horse.obj", "ogre.obj", "nefertiti.obj", "igea.obj",
+          "bunny_large.stl"]
+
+
+def row(name, r, wall):
+    v = r["verify"]
+    c = v["collisions"]
+    why = "; ".join(f.split(" (")[0] for f in v["failures"]) if v["failures"] else ""
+    return (f"| {name} | {r['layers']['count']} | {100 * v['volume_ratio']:.1f} % | {100 * v['coverage']:.1f} % "
+            f"| {100 * v['fraction_outside']:.2f} % | {v['unsupported_area_mm2']:.0f} / {v['planar_unsupported_area_mm2']:.0f} "
+            f"| {c['material'] + c['plate']} of {c['head_poses']} | {v['verdict']} | {r['timing_s'].get('verify', 0):.2f} "
+            f"| {wall:.1f} |")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--models", default=os.path.join(ROOT, "..", "shared", "models"))
+    ap.add_argument("--keep", help="keep each run in KEEP/<model>")
+    ap.add_argument("--set", action="append", default=[], help="a parameter for every run")
+    ap.add_argument("model", nargs="*", default=MODELS)
+    a = ap.parse_args()
+    print("| model | layers | volume | coverage | outside | unsupported mm², curved / planar | collisions "
+          "| verdict | verify s | run s |")
+    print("|---|---:|---:|---:|---:|---:|---:|---|---:|---:|")
+    for m in a.model:
+        path = m if os.path.sep in m else os.path.join(a.models, m)
+        name = os.path.splitext(os.path.basename(m))[0]
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(a.keep, name) if a.keep else tmp
+            cmd = [os.path.join(a.build, "bin", "isolayer"), "run", path, "-o", out, "-q", "--force"]
+            for s in a.set:
+                cmd += ["--set", s]
+            wall, _, _, _ = timed(cmd, f"isolayer run {m}", ok=(0, 3))
+            with open(os.path.join(out, "report.json")) as f:
+                print(row(name, json.load(f), wall), flush=True)
+
+
+if __name__ == "__main__":
+    main()
