@@ -5,7 +5,7 @@
 //   read_s      read_solid (read, repair, validate), once
 //   remesh_s    faces_needing_remesh + remeshed alone, as compute_field does them inside
 //   field_s     compute_field
-//   check_s     check_solid alone on the prepared mesh, which compute_field runs when it remeshed
+//   check_s     check_solid alone on the prepared mesh (compute_field checks a remeshed mesh inside remeshed(), by check_remeshed)
 //   geodesic_s  the geodesic solve alone on the prepared mesh (sources: the base vertices)
 //   peak_rss_mib  getrusage ru_maxrss after these (peak_rss_all_mib: at the very end)
 // With --compare-exact, also CGAL exact geodesics on the same prepared mesh (exact_s) and the

@@ -30,8 +30,8 @@ void write_small_field(const std::filesystem::path& path) {
   w.write_csr("l0", std::vector<std::int64_t>{0, 1, 2}, 1, {0, 3}, "loops");
   w.write("field/delta", std::vector<double>{0, 0, 0}, "delta", "mm");
   for (const char* a : {"input", "method", "report", "mesh_notes"}) w.attribute("", a, std::string_view("x"));
-  for (const char* a : {"delta_max_mm", "base_area_mm2"}) w.attribute("", a, 1.0);
-  for (const char* a : {"remeshed_faces", "faces_before_remesh"}) w.attribute("", a, std::int64_t{0});
+  for (const char* a : {"delta_max_mm", "base_area_mm2", "remesh_hausdorff_mm"}) w.attribute("", a, 1.0);
+  for (const char* a : {"remeshed_faces", "faces_before_remesh", "remesh_faces_kept"}) w.attribute("", a, std::int64_t{0});
   w.commit(provenance());
 }
 }  // namespace

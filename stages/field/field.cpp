@@ -59,6 +59,30 @@ void snap_base(TriangleMesh& m, const BaseRegion& base) {
     if (base.vertex_is_base[i]) m.V(static_cast<Eigen::Index>(i), 2) = 0.0;
 }
 
+// One line saying what remeshing did, and where and why it kept the input.
+std::string remesh_note(const RemeshReport& rr) {
+  char note[512];
+  if (rr.kept_input) {
+    std::snprintf(note, sizeof note,
+                  "remeshing kept the mesh as given: %d remeshings of %zu faces (%zu too long or thin) to edge %.3g mm "
+                  "all failed the checks (first: %zu crossing face pairs, %zu points beyond the tolerance)",
+                  rr.attempts, rr.faces_kept, rr.faces_needing, rr.target_edge, rr.first_crossing_pairs, rr.first_far_points);
+    return note;
+  }
+  std::snprintf(note, sizeof note,
+                "remeshed %zu faces (%zu too long or thin) to edge %.3g mm: %zu -> %zu faces, within %.3g mm of the input",
+                rr.faces_remeshed, rr.faces_needing, rr.target_edge, rr.faces_before, rr.faces_after, rr.hausdorff_mm);
+  std::string out = note;
+  if (rr.faces_kept) {
+    std::snprintf(note, sizeof note,
+                  "; %zu faces in %zu regions kept as given after %d remeshings (the first had %zu crossing face pairs, "
+                  "%zu points beyond the tolerance)",
+                  rr.faces_kept, rr.regions_kept, rr.attempts, rr.first_crossing_pairs, rr.first_far_points);
+    out += note;
+  }
+  return out;
+}
+
 }  // namespace
 
 FieldResult compute_field(const TriangleMesh& input, const FieldOptions& o, const std::string& what) {
@@ -70,6 +94,8 @@ FieldResult compute_field(const TriangleMesh& input, const FieldOptions& o, cons
     m = cut_below(m, *o.cut_base_z, what);
     r.cut = true;
     r.notes.push_back("cut at z = " + std::to_string(*o.cut_base_z) + " and capped");
+    // Here, before remeshing: what the cut made is what remeshing must not break.
+    check_solid(m, what + " (after cutting at z = " + std::to_string(*o.cut_base_z) + ")");
   }
   drop_to_base_plane(m, r.transform);
   check_build_volume(m, o.build_volume_mm, what);
@@ -81,17 +107,13 @@ FieldResult compute_field(const TriangleMesh& input, const FieldOptions& o, cons
     if (o.remesh == RemeshMode::Always || any) {
       RemeshOptions ro = o.remesh_options;
       ro.base = o.base;
+      // The result is checked inside (check_remeshed) or is m itself: valid either way.
       m = remeshed(m, ro, o.remesh == RemeshMode::Always, r.remesh);
-      char note[256];
-      std::snprintf(note, sizeof note, "remeshed %zu faces (%zu too long or thin) to edge %.3g mm: %zu -> %zu faces",
-                    r.remesh.faces_remeshed, r.remesh.faces_needing, r.remesh.target_edge, r.remesh.faces_before,
-                    r.remesh.faces_after);
-      r.notes.push_back(note);
-      if (r.remesh.degenerate_removed)
+      r.notes.push_back(remesh_note(r.remesh));
+      if (r.remesh.degenerate_removed && !r.remesh.kept_input)
         r.notes.push_back("removed " + std::to_string(r.remesh.degenerate_removed) + " zero-area faces");
     }
   }
-  if (r.remesh.faces_remeshed > 0 || r.cut) check_solid(m, what + " (after cutting and remeshing)");
   if (r.remesh.faces_remeshed == 0) r.remesh.faces_before = r.remesh.faces_after = static_cast<std::size_t>(m.F.rows());
 
   r.base = find_base(m, o.base, what);

@@ -30,6 +30,22 @@ nlohmann::json field_report(const FieldResult& f, const std::string& input_name)
                 {"base_loops", f.base.l0.count()},
                 {"remeshed_faces", f.remesh.faces_remeshed},
                 {"mesh_notes", f.notes}};
+  const RemeshReport& r = f.remesh;
+  // Remeshing's checks: what the first remeshing broke, and what was kept as given to mend it.
+  j["remesh"] = {{"faces_before", r.faces_before},
+                 {"faces_after", r.faces_after},
+                 {"faces_needing", r.faces_needing},
+                 {"faces_remeshed", r.faces_remeshed},
+                 {"target_edge_mm", r.target_edge},
+                 {"tolerance_mm", r.tolerance},
+                 {"attempts", r.attempts},
+                 {"first_crossing_pairs", r.first_crossing_pairs},
+                 {"first_far_points", r.first_far_points},
+                 {"first_degenerate_faces", r.first_degenerate_faces},
+                 {"faces_kept_as_given", r.faces_kept},
+                 {"regions_kept_as_given", r.regions_kept},
+                 {"kept_input", r.kept_input},
+                 {"hausdorff_mm", r.hausdorff_mm}};
   return j;
 }
 
@@ -54,6 +70,8 @@ void write_field(const std::filesystem::path& path, const FieldResult& f, const 
   w.attribute("", "base_area_mm2", f.base.area);
   w.attribute("", "remeshed_faces", static_cast<std::int64_t>(f.remesh.faces_remeshed));
   w.attribute("", "faces_before_remesh", static_cast<std::int64_t>(f.remesh.faces_before));
+  w.attribute("", "remesh_faces_kept", static_cast<std::int64_t>(f.remesh.faces_kept));
+  w.attribute("", "remesh_hausdorff_mm", f.remesh.hausdorff_mm);
   std::string notes;
   for (const auto& n : f.notes) notes += (notes.empty() ? "" : "; ") + n;
   w.attribute("", "mesh_notes", notes.empty() ? std::string("none") : notes);

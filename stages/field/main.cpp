@@ -30,6 +30,10 @@ std::vector<ParamSpec> field_params() {
                             true),
       number_param("remesh_max_aspect", 8.0, 1.0, 1e6, "", "longest edge / shortest height above which a face is remeshed"),
       integer_param("remesh_iterations", 3, 1, 50, "isotropic remeshing iterations"),
+      optional_number_param("remesh_tolerance_mm", 0.0, 100.0, "mm",
+                            "largest distance allowed between the remeshed surface and the input (default: 0.3 x "
+                            "the remesh edge); beyond it, or where faces cross, the input is kept as given there",
+                            true),
   };
 }
 
@@ -54,6 +58,9 @@ field::FieldOptions options_from(const StageContext& ctx) {
   o.remesh_options.target_edge = edge.value_or(ctx.process.number("step_over_mm"));
   o.remesh_options.max_aspect = p.number("remesh_max_aspect");
   o.remesh_options.iterations = static_cast<int>(p.integer("remesh_iterations"));
+  o.remesh_options.tolerance = p.optional_number("remesh_tolerance_mm");
+  if (o.remesh_options.tolerance && !(*o.remesh_options.tolerance > 0))
+    throw InputError("field.remesh_tolerance_mm must be positive (or \"none\")");
   o.method = field::field_method(p.choice("method"));
   o.heat.time_factor = p.number("heat_time_factor");
   o.heat.refinements = static_cast<int>(p.integer("heat_refinements"));

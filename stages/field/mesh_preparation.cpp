@@ -1,5 +1,8 @@
 #include "mesh_preparation.h"
 
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
 #include <CGAL/Polygon_mesh_processing/clip.h>
 #include <CGAL/Polygon_mesh_processing/detect_features.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
@@ -7,10 +10,12 @@
 
 #include <Eigen/Geometry>
 #include <numbers>
+#include <numeric>
 
 #include "cgal_surface.h"
 #include "base_region.h"
 #include "error.h"
+#include "remesh_check.h"
 
 namespace isolayer::field {
 
@@ -63,6 +68,45 @@ std::vector<bool> faces_needing_remesh(const TriangleMesh& m, const RemeshOption
   return need;
 }
 
+namespace {
+
+using Primitive = CGAL::AABB_face_graph_triangle_primitive<Surface>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<cgal::Kernel, Primitive>>;
+
+// Marks the faces of `s` whose boxes come within `radius` of a defect: both sheets where two
+// come close, so that the next remeshing cannot collapse or project across them.
+void protect_near(const Surface& s, const std::vector<Eigen::Vector3d>& where, double radius, std::vector<bool>& kept) {
+  Tree tree(faces(s).first, faces(s).second, s);
+  std::vector<Tree::Primitive_id> hits;
+  for (const auto& p : where) {
+    hits.clear();
+    tree.all_intersected_primitives(CGAL::Bbox_3(p.x() - radius, p.y() - radius, p.z() - radius, p.x() + radius,
+                                                 p.y() + radius, p.z() + radius),
+                                    std::back_inserter(hits));
+    for (auto f : hits) kept[f.idx()] = true;
+  }
+}
+
+// Edge-connected clusters among the marked faces.
+std::size_t clusters(const Surface& s, const std::vector<bool>& marked) {
+  std::vector<std::size_t> parent(marked.size());
+  std::iota(parent.begin(), parent.end(), std::size_t{0});
+  const auto root = [&](std::size_t a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  for (auto e : s.edges()) {
+    const auto f = s.face(s.halfedge(e)), g = s.face(s.opposite(s.halfedge(e)));
+    if (f != Surface::null_face() && g != Surface::null_face() && marked[f.idx()] && marked[g.idx()])
+      parent[root(f.idx())] = root(g.idx());
+  }
+  std::size_t n = 0;
+  for (std::size_t f = 0; f < marked.size(); ++f) n += marked[f] && root(f) == f;
+  return n;
+}
+
+}  // namespace
+
 TriangleMesh remeshed(const TriangleMesh& mesh, const RemeshOptions& o, bool everywhere, RemeshReport& report) {
   report.faces_before = static_cast<std::size_t>(mesh.F.rows());
   Surface s = cgal::to_surface(mesh);
@@ -83,15 +127,6 @@ TriangleMesh remeshed(const TriangleMesh& mesh, const RemeshOptions& o, bool eve
       for (auto g : CGAL::faces_around_target(s.halfedge(v), s))
         if (g != Surface::null_face()) region[g.idx()] = true;
   }
-  std::vector<Surface::Face_index> selected;
-  for (auto f : s.faces())
-    if (region[f.idx()]) selected.push_back(f);
-  report.faces_remeshed = selected.size();
-  if (selected.empty()) {
-    TriangleMesh out = cgal::to_triangle_mesh(s);
-    report.faces_after = static_cast<std::size_t>(out.F.rows());
-    return out;
-  }
   auto sharp = s.add_property_map<Surface::Edge_index, bool>("e:sharp", false).first;
   PMP::detect_sharp_edges(s, o.sharp_angle_deg, sharp);
   // The base rim is a crease whatever its angle: where a wall meets the base at a shallow
@@ -110,14 +145,54 @@ TriangleMesh remeshed(const TriangleMesh& mesh, const RemeshOptions& o, bool eve
   std::nth_element(lengths.begin(), lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2), lengths.end());
   const double target = everywhere ? o.target_edge : std::min(o.target_edge, lengths[lengths.size() / 2]);
   report.target_edge = target;
-  PMP::isotropic_remeshing(selected, target, s,
-                           CGAL::parameters::number_of_iterations(static_cast<unsigned>(o.iterations))
-                               .edge_is_constrained_map(sharp)
-                               .protect_constraints(false)
-                               .relax_constraints(false));
-  TriangleMesh out = cgal::to_triangle_mesh(s);
-  report.faces_after = static_cast<std::size_t>(out.F.rows());
-  return out;
+  const double tolerance = o.tolerance.value_or(o.tolerance_factor * target);
+  report.tolerance = tolerance;
+
+  // Remesh, check, and where the check fails keep the input around the defects as it was
+  // and remesh the rest again: the remesher's only guarantee is topology, so a thin wall,
+  // a narrow slot or a crease below sharp_angle_deg can come out crossing itself.
+  std::vector<bool> kept(region.size(), false);
+  double radius = target;
+  for (int attempt = 1; attempt <= o.max_attempts; ++attempt) {
+    std::vector<Surface::Face_index> selected;
+    for (auto f : s.faces())
+      if (region[f.idx()] && !kept[f.idx()]) selected.push_back(f);
+    report.faces_remeshed = selected.size();
+    if (selected.empty()) break;  // everything that needs it is kept as given
+    report.attempts = attempt;
+    Surface r = s;  // faces, vertices and the crease map as before any remeshing
+    PMP::isotropic_remeshing(selected, target, r,
+                             CGAL::parameters::number_of_iterations(static_cast<unsigned>(o.iterations))
+                                 .edge_is_constrained_map(r.property_map<Surface::Edge_index, bool>("e:sharp").first)
+                                 .protect_constraints(false)
+                                 .relax_constraints(false));
+    TriangleMesh out = cgal::to_triangle_mesh(r);
+    const RemeshDefects d = check_remeshed(clean, out, tolerance);
+    if (attempt == 1) {
+      report.first_crossing_pairs = d.crossing_pairs;
+      report.first_far_points = d.far_points;
+      report.first_degenerate_faces = d.degenerate_faces;
+    }
+    if (d.ok()) {
+      report.hausdorff_mm = d.hausdorff_mm;
+      report.faces_after = static_cast<std::size_t>(out.F.rows());
+      for (std::size_t f = 0; f < kept.size(); ++f) report.faces_kept += kept[f] && region[f];
+      std::vector<bool> kept_region(kept.size());
+      for (std::size_t f = 0; f < kept.size(); ++f) kept_region[f] = kept[f] && region[f];
+      report.regions_kept = clusters(s, kept_region);
+      return out;
+    }
+    if (d.global()) break;  // open or inside out: no neighbourhood to keep explains it
+    protect_near(s, d.where, radius, kept);
+    radius *= 2;
+  }
+  // Nothing passed: the mesh as given is valid, so it is what the field is computed on.
+  report.kept_input = true;
+  report.faces_remeshed = 0;
+  report.faces_kept = static_cast<std::size_t>(std::count(region.begin(), region.end(), true));
+  report.regions_kept = clusters(s, region);
+  report.faces_after = report.faces_before;
+  return mesh;
 }
 
 }  // namespace isolayer::field

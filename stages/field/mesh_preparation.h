@@ -26,22 +26,48 @@ struct RemeshOptions {
   int iterations = 3;
   double sharp_angle_deg = 60.0;  // dihedral angles sharper than this are kept as creases
   BaseOptions base;               // the base rim is always kept as a crease
+  // The remeshed surface stays this close to the input (check_remeshed), mm; by default
+  // tolerance_factor × the target edge in use: the chord error h²/8R of edges h on a
+  // surface of curvature radius R reaches 0.3 h where R is down to about h/2.4, so only
+  // detail finer than the edges asks for is kept as given.
+  std::optional<double> tolerance;
+  double tolerance_factor = 0.3;
+  int max_attempts = 4;           // remeshings tried, each keeping more around the defects as given
 };
 
 struct RemeshReport {
   std::size_t faces_needing = 0;   // faces that failed the quality test
-  std::size_t faces_remeshed = 0;  // faces in the remeshed region (with its one-ring margin)
+  std::size_t faces_remeshed = 0;  // faces in the remeshed region (with its one-ring margin), protected ones excluded
   std::size_t degenerate_removed = 0;  // zero-area faces removed first
   std::size_t faces_before = 0, faces_after = 0;
   double target_edge = 0;  // the edge length used: the option, or the median edge if finer
+  double tolerance = 0;    // mm: the distance to the input allowed (the option, or the factor × target_edge)
+  int attempts = 0;        // remeshings run: 1 when the first one passed the checks
+  // What the checks found in the first remeshing (0 when it passed).
+  std::size_t first_crossing_pairs = 0, first_far_points = 0, first_degenerate_faces = 0;
+  std::size_t faces_kept = 0;    // faces of the region kept as given because remeshing them broke the mesh
+  std::size_t regions_kept = 0;  // edge-connected clusters of those faces
+  bool kept_input = false;       // no remeshing passed the checks: the mesh is used as given
+  double hausdorff_mm = 0;       // sampled distance between the mesh used and the input (check_remeshed)
 };
 
 // Faces that fail the quality test: too long an edge or too thin.
 std::vector<bool> faces_needing_remesh(const TriangleMesh& mesh, const RemeshOptions& options);
 
 // Isotropic remeshing (CGAL) of the faces that need it and a one-ring margin around them,
-// creases (the base rim among them) constrained so the base stays exactly planar. With
-// `everywhere`, the whole surface is remeshed.
+// creases (the base rim among them) constrained so the base stays exactly planar, that never
+// breaks a valid mesh: every result is checked (check_remeshed: no crossing or zero-area
+// faces, closed, outward, same topology, within options.tolerance of the input both ways).
+// Where it fails, the input faces near the defects are kept as given and the rest remeshed
+// again, the kept neighbourhood doubling each time (first one target edge around each
+// defect); after options.max_attempts failures the mesh is returned as given. All of it is
+// counted in `report`.
+// @param mesh a valid solid (read_solid's checks, or check_solid after a cut)
+// @param options target edge and tolerance in mm; `base` finds the rim to keep
+// @param everywhere remesh the whole surface, not only the faces that need it
+// @param report filled with the counts above
+// @return a valid solid: the remeshed one, or `mesh` itself
+// @throw InputError when `mesh` has no flat base (find_base)
 TriangleMesh remeshed(const TriangleMesh& mesh, const RemeshOptions& options, bool everywhere, RemeshReport& report);
 
 }  // namespace isolayer::field
