@@ -35,7 +35,7 @@ isolayer_test(test_contours SOURCES test_contours.cpp LIBS isolayer_contours_io 
 isolayer_test(test_advancing_front SOURCES test_advancing_front.cpp LIBS isolayer_fill)
 isolayer_test(test_layers SOURCES test_layers.cpp LIBS isolayer_contours isolayer_field isolayer_fill_io isolayer_harmonic_io nlohmann_json::nlohmann_json)
 isolayer_test(test_printed_part SOURCES test_printed_part.cpp LIBS isolayer_slice isolayer_meshio)
-isolayer_test(test_slice SOURCES test_slice.cpp LIBS isolayer_slice_decomposition isolayer_meshio nlohmann_json::nlohmann_json)
+isolayer_test(test_slice SOURCES test_slice.cpp LIBS isolayer_slice_decomposition isolayer_meshio isolayer_test_csg nlohmann_json::nlohmann_json)
 isolayer_test(test_post SOURCES test_post.cpp LIBS isolayer_post_io isolayer_runner nlohmann_json::nlohmann_json)
 isolayer_test(test_path SOURCES test_path.cpp LIBS isolayer_path_io isolayer_slice)
 

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "cli.h"
+#include "error.h"
 #include "mesh_geometry.h"
 #include "orientation.h"
 #include "path.h"
@@ -192,4 +193,58 @@ TEST(Path, ArtefactRoundTrip) {
       EXPECT_EQ(a.strokes[s].linked, b.strokes[s].linked);
     }
   }
+}
+
+// The axis reach (path.max_tilt_deg): an axis tilted beyond it is steered back onto the tilt
+// cone, in the plane of the axis and +Z, while that stays within the HT cone about q' -> q
+// (acos(1 / 1.5) = 48.19°); otherwise the support direction itself, turned onto the tilt cone.
+TEST(Path, AxisBeyondTheTiltLimitIsSteeredWithinTheHtCone) {
+  const path::AxisCone cone;  // 120°, 48.19°
+  const double deg = M_PI / 180;
+  const auto at = [&](double tilt) { return Vec3(std::sin(tilt * deg), 0, std::cos(tilt * deg)); };
+  // Within the limit: unchanged.
+  EXPECT_EQ(*path::steered_axis(at(100), at(100), cone), at(100));
+  // 150° with q' -> q along it: onto 120°, 30° from q' -> q.
+  const auto a = path::steered_axis(at(150), at(150), cone);
+  ASSERT_TRUE(a);
+  EXPECT_NEAR(path::angle_between(*a, Vec3::UnitZ()), 120 * deg, 1e-12);
+  EXPECT_NEAR(path::angle_between(*a, at(150)), 30 * deg, 1e-12);
+  // Smoothing left the axis at 150° in the other azimuth while q' -> q tilts 125°: the nearest
+  // axis at 120° is 115° from q' -> q, so q' -> q itself is turned onto the cone (5° off).
+  const Vec3 other(-std::sin(150 * deg), 0, std::cos(150 * deg));
+  const auto b = path::steered_axis(other, at(125), cone);
+  ASSERT_TRUE(b);
+  EXPECT_NEAR(path::angle_between(*b, at(120)), 0, 1e-12);
+  // q' -> q straight down (the layer hangs under its support): no axis is in both cones.
+  EXPECT_FALSE(path::steered_axis(-Vec3::UnitZ(), -Vec3::UnitZ(), cone));
+}
+
+// A layer printed under its supporting points (every q' 0.5 mm above q) asks for a nozzle
+// pointing straight down: path refuses it, naming the layer, patch and point and the angle,
+// instead of post finding it out at the table's tilt limit. With the points 0.5 mm beside and
+// 0.2 mm above (q' -> q 112° from vertical) it plans, every axis within the limit.
+TEST(Path, AxisBeyondTheMachinesReachIsRefusedBeforePost) {
+  const Layer under = disk_layer(4, 8, 2.0, [](const Vec3& p) { return Vec3(p + Vec3(0, 0, 0.5)); });
+  path::PathOptions o;
+  try {
+    path::plan_patch(view(under, 7), Vec3(100, 0, 2), o);
+    FAIL() << "an axis pointing down was planned";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("layer 7"), std::string::npos) << m;
+    EXPECT_NE(m.find("patch 0"), std::string::npos) << m;
+    EXPECT_NE(m.find("point"), std::string::npos) << m;
+    EXPECT_NE(m.find("180.0"), std::string::npos) << m;
+    EXPECT_NE(m.find("path.max_tilt_deg"), std::string::npos) << m;
+  }
+  const Layer beside = disk_layer(4, 8, 2.0, [](const Vec3& p) { return Vec3(p + Vec3(-0.5, 0, 0.2)); });
+  o.axis_cone.max_tilt = 100 * M_PI / 180;
+  path::PatchStatistics st;
+  const auto passes = path::plan_patch(view(beside), Vec3(100, 0, 2), o, &st);
+  ASSERT_FALSE(passes.empty());
+  EXPECT_GT(st.steered_axes, 0u);
+  for (const auto& p : passes)
+    for (const auto& s : p.strokes)
+      for (const Vec3& axis : s.axes) EXPECT_LE(path::angle_between(axis, Vec3::UnitZ()), o.axis_cone.max_tilt + 1e-12);
+  EXPECT_LE(st.max_tilt, o.axis_cone.max_tilt + 1e-12);
 }

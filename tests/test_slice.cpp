@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.h"
+#include "csg.h"
+#include "error.h"
 #include "clip_to_solid.h"
 #include "decomposition.h"
 #include "field.h"
@@ -28,6 +30,12 @@ slice::DecompositionOptions options(double tau_min) {
   o.grid.voxel_size = 0.3;
   o.grid.band = 2.0;
   return o;
+}
+
+// The demo part (data/demo/mushroom.stl) with the default field.
+field::FieldResult demo_field() {
+  const LoadedMesh demo = read_solid(std::filesystem::path(ISOLAYER_SOURCE_DIR) / "data/demo/mushroom.stl");
+  return field::compute_field(demo.mesh, field::FieldOptions{}, "demo");
 }
 
 }  // namespace
@@ -83,8 +91,7 @@ TEST(Slice, ThicknessBeyondTauMaxAsksForSubLayerPasses) {
 // of a level there dips into the printed material (a negative distance). Eq. 11 rectifies it
 // like a too-thin layer: no final layer intersects and every layer is at least τ_l thick.
 TEST(Slice, LayerDippingIntoPrintedMaterialIsRectified) {
-  const LoadedMesh demo = read_solid(std::filesystem::path(ISOLAYER_SOURCE_DIR) / "data/demo/mushroom.stl");
-  const auto f = field::compute_field(demo.mesh, field::FieldOptions{}, "demo");
+  const auto f = demo_field();
   const harmonic::SolidClipper solid(f.mesh);
   auto o = options(0.3);
   o.fill.target_edge = 1.0;
@@ -106,8 +113,7 @@ TEST(Slice, LayerDippingIntoPrintedMaterialIsRectified) {
 // through the same point-triangle arithmetic, so the whole decomposition must come out the
 // same to the last bit, rectifications, trimmed layers and all (the mushroom has both).
 TEST(Slice, GridAndTreesGiveTheSameDecomposition) {
-  const LoadedMesh demo = read_solid(std::filesystem::path(ISOLAYER_SOURCE_DIR) / "data/demo/mushroom.stl");
-  const auto f = field::compute_field(demo.mesh, field::FieldOptions{}, "demo");
+  const auto f = demo_field();
   const harmonic::SolidClipper solid(f.mesh);
   auto with_grid = options(0.3), trees_only = options(0.3);
   with_grid.grid.use_grid = true;
@@ -128,6 +134,62 @@ TEST(Slice, GridAndTreesGiveTheSameDecomposition) {
     EXPECT_EQ(a.patches[k].support, b.patches[k].support);
   }
   EXPECT_EQ(a.trimmed_faces, b.trimmed_faces);
+}
+
+namespace {
+// The CAD part with a large flat base: a wide block, 4 mm high, with a boss standing on it
+// off centre (16 mm high in all). The field runs across the block's top face, where levels
+// lie on the face itself and print nothing, before it climbs the boss.
+field::FieldResult block_with_boss() {
+  TriangleMesh boss = test::cylinder(4, 16, 48, 16);
+  boss.V.col(0).array() += 8;
+  return field::compute_field(test::mesh_union(test::box(-20, -14, 0, 20, 14, 4), boss), field::FieldOptions{}, "block");
+}
+}  // namespace
+
+// On that part Eq. 11 used to step from a near-zero minimum four times over and again: the
+// first layers of the boss were 17-19 mm thick, jumping from the block's top to near the
+// boss's. The bracketed search keeps every level's bulk below τ_u; the decomposition reaches
+// the top of the part (nothing of it farther than τ_u from a layer, else it would throw).
+TEST(Slice, FlatWideBaseIsDecomposedToTheTopWithoutHugeLayers) {
+  const auto f = block_with_boss();
+  const harmonic::SolidClipper solid(f.mesh);
+  auto o = options(0.3);
+  o.fill.target_edge = 1.0;
+  const auto d = slice::decompose(f, solid, o);
+  double top = 0;
+  std::vector<double> t;
+  for (const auto& p : d.patches) {
+    top = std::max(top, p.mesh.V.col(2).maxCoeff());
+    t.insert(t.end(), p.thickness.data(), p.thickness.data() + p.thickness.size());
+  }
+  EXPECT_GT(top, 16 - o.tau_max);
+  std::sort(t.begin(), t.end());
+  EXPECT_LT(t[t.size() * 99 / 100], 2.0) << "p99 thickness";
+  EXPECT_LT(t.back(), 6.0) << "the boss's first layers";
+  std::cout << d.levels.size() << " layers, thickness p99 " << t[t.size() * 99 / 100] << ", max " << t.back() << " mm\n";
+}
+
+// Trimming beyond slice.max_trimmed_share is an error naming the level and the patch, not a
+// count: under the demo mushroom's cap the first build of a level dips into printed material
+// (Fig. 11); with no Eq. 11 rebuild to rectify it and no share allowed, the decomposition
+// stops there.
+TEST(Slice, TrimmingMoreThanTheShareIsAnErrorNamingTheLevel) {
+  const auto f = demo_field();
+  const harmonic::SolidClipper solid(f.mesh);
+  auto o = options(0.3);
+  o.fill.target_edge = 1.0;
+  o.max_rectifications = 0;
+  o.max_trimmed_share = 0;
+  try {
+    slice::decompose(f, solid, o);
+    FAIL() << "no layer was trimmed";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("level δ = "), std::string::npos) << m;
+    EXPECT_NE(m.find("patch "), std::string::npos) << m;
+    EXPECT_NE(m.find("slice.max_trimmed_share"), std::string::npos) << m;
+  }
 }
 
 // The paper's claim on real parts (Fig. 27): curved layers keep HT below the threshold far

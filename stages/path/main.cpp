@@ -29,6 +29,11 @@ std::vector<ParamSpec> path_params() {
                             "arc by which each ring's start moves along from the previous ring's end (default: process.step_over_mm)"),
       integer_param("smoothing_points", 2, 0, 50, "axes averaged either side of a point (Fig. 15: 2)"),
       number_param("heat_time_factor", 1.0, 0.0, 100.0, "", "heat method diffusion time t = factor · h² for the in-layer distance", true),
+      number_param("max_tilt_deg", 120.0, 0.0, 180.0, "deg",
+                   "largest nozzle-axis tilt from vertical the machine reaches (default 120, post.tilt_limits_deg's "
+                   "default): axes beyond it are steered back within it and within the HT cone acos(1 / process.ht_threshold) "
+                   "about q' -> q, or refused with an error naming the point",
+                   true),
   };
 }
 
@@ -43,6 +48,8 @@ path::PathOptions options_from(const StageContext& ctx) {
   o.order.link_max = ctx.params.optional_number("link_max_mm").value_or(2 * o.step_over);
   o.order.seam_shift = ctx.params.optional_number("seam_shift_mm").value_or(o.step_over);
   o.geodesics.time_factor = ctx.params.number("heat_time_factor");
+  o.axis_cone.max_tilt = ctx.params.number("max_tilt_deg") * M_PI / 180;
+  o.axis_cone.max_off_support = std::acos(std::min(1.0, 1 / ctx.process.number("ht_threshold")));  // HT <= 1: along q' -> q only
   return o;
 }
 
@@ -61,6 +68,8 @@ nlohmann::json report(const std::vector<path::PatchStatistics>& st, const path::
   for (const auto& s : st) {
     t.points += s.points, t.strokes += s.strokes, t.links += s.links, t.rings += s.rings;
     t.thickness_in_bounds += s.thickness_in_bounds, t.degenerate_axes += s.degenerate_axes, t.length += s.length;
+    t.steered_axes += s.steered_axes;
+    t.max_tilt = std::max(t.max_tilt, s.max_tilt);
     t.max_turn_raw = std::max(t.max_turn_raw, s.max_turn_raw);
     t.max_turn_smoothed = std::max(t.max_turn_smoothed, s.max_turn_smoothed);
   }
@@ -78,6 +87,8 @@ nlohmann::json report(const std::vector<path::PatchStatistics>& st, const path::
                {"rings", t.rings},
                {"fraction_thickness_in_bounds", t.points ? double(t.thickness_in_bounds) / double(t.points) : 1.0},
                {"degenerate_axes", t.degenerate_axes},
+               {"steered_axes", t.steered_axes},
+               {"max_tilt_deg", t.max_tilt * deg},
                {"max_axis_turn_deg", {{"raw", t.max_turn_raw * deg}, {"smoothed", t.max_turn_smoothed * deg}}}};
   return j;
 }
@@ -105,7 +116,7 @@ void run(const StageContext& ctx) {
           planned[k] = path::plan_patch(view, approach_point(layers.meshes[i], layers.order[i]), o, &stats[k]);
         progress.step();
       },
-      [&](std::size_t k) { return "layer patch " + std::to_string(by_order[k]); });
+      [&](std::size_t k) { return ctx.inputs.at(0).string() + ": layer patch " + std::to_string(by_order[k]); });
   path::Toolpath tp;
   for (auto& passes : planned)
     for (auto& p : passes) tp.passes.push_back(std::move(p));

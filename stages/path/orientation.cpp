@@ -19,11 +19,36 @@ std::vector<Eigen::Vector3d> smoothed_axes(const std::vector<Eigen::Vector3d>& a
   return out;
 }
 
+double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
+
 double max_turn_angle(const std::vector<Eigen::Vector3d>& axes) {
   double m = 0;
-  for (std::size_t i = 1; i < axes.size(); ++i)
-    m = std::max(m, std::atan2(axes[i - 1].cross(axes[i]).norm(), axes[i - 1].dot(axes[i])));
+  for (std::size_t i = 1; i < axes.size(); ++i) m = std::max(m, angle_between(axes[i - 1], axes[i]));
   return m;
+}
+
+namespace {
+// The unit vector at `tilt` from +Z on the great circle from +Z through `a` (for a = -Z, whose
+// circle is any, through `fallback`'s horizontal part, else +X).
+Eigen::Vector3d at_tilt(const Eigen::Vector3d& a, double tilt, const Eigen::Vector3d& fallback) {
+  Eigen::Vector3d h(a.x(), a.y(), 0);
+  if (h.norm() < 1e-12) h = Eigen::Vector3d(fallback.x(), fallback.y(), 0);
+  if (h.norm() < 1e-12) h = Eigen::Vector3d::UnitX();
+  return std::cos(tilt) * Eigen::Vector3d::UnitZ() + std::sin(tilt) * h.normalized();
+}
+}  // namespace
+
+std::optional<Eigen::Vector3d> steered_axis(const Eigen::Vector3d& axis, const Eigen::Vector3d& support_direction,
+                                            const AxisCone& cone) {
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  if (angle_between(axis, z) <= cone.max_tilt) return axis;
+  const Eigen::Vector3d nearest = at_tilt(axis, cone.max_tilt, support_direction);
+  if (angle_between(nearest, support_direction) <= cone.max_off_support) return nearest;
+  const Eigen::Vector3d s = angle_between(support_direction, z) <= cone.max_tilt
+                                ? support_direction
+                                : Eigen::Vector3d(at_tilt(support_direction, cone.max_tilt, axis));
+  if (angle_between(s, support_direction) <= cone.max_off_support) return s;
+  return std::nullopt;
 }
 
 }  // namespace isolayer::path

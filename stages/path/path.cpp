@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "error.h"
 #include "orientation.h"
 
 namespace isolayer::path {
@@ -64,6 +65,35 @@ void add_pass_strokes(const std::vector<PointPlan>& points, int j, int n, Pass& 
   flush();
 }
 
+double degrees(double rad) { return rad * 180 / M_PI; }
+
+// Brings every axis of a stroke within the tilt limit (steered_axis), before post's
+// kinematics would find it beyond the table's reach.
+void steer_axes(Stroke& s, const std::vector<Vec3>& raw_axes, const Pass& pass, std::size_t stroke, const AxisCone& cone,
+                PatchStatistics& st) {
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double tilt = angle_between(s.axes[i], Vec3::UnitZ());
+    if (tilt > cone.max_tilt) {
+      const std::optional<Vec3> a = steered_axis(s.axes[i], raw_axes[i], cone);
+      if (!a) {
+        const Vec3& q = s.positions[i];
+        throw InputError("layer " + std::to_string(pass.order) + " (δ = " + std::to_string(pass.delta) + " mm), patch " +
+                         std::to_string(pass.patch) + ", pass " + std::to_string(pass.pass) + "/" +
+                         std::to_string(pass.pass_count) + ", stroke " + std::to_string(stroke) + ", point " +
+                         std::to_string(i) + " at (" + std::to_string(q.x()) + ", " + std::to_string(q.y()) + ", " +
+                         std::to_string(q.z()) + "): the nozzle axis tilts " + std::to_string(degrees(tilt)) +
+                         "° from vertical, beyond path.max_tilt_deg = " + std::to_string(degrees(cone.max_tilt)) +
+                         "°, and no axis within it lies within " + std::to_string(degrees(cone.max_off_support)) +
+                         "° of q' -> q (which tilts " + std::to_string(degrees(angle_between(raw_axes[i], Vec3::UnitZ()))) +
+                         "°)");
+      }
+      s.axes[i] = *a;
+      ++st.steered_axes;
+    }
+    st.max_tilt = std::max(st.max_tilt, angle_between(s.axes[i], Vec3::UnitZ()));
+  }
+}
+
 }  // namespace
 
 void assign_extrusion(Stroke& s, double step_over, double filament_diameter) {
@@ -107,9 +137,12 @@ std::vector<Pass> plan_patch(const LayerPatchView& patch, const Vec3& start, con
     pass.pass = j;
     pass.pass_count = n;
     for (const auto& points : planned) add_pass_strokes(points, j, n, pass);
-    for (Stroke& s : pass.strokes) {
+    for (std::size_t si = 0; si < pass.strokes.size(); ++si) {
+      Stroke& s = pass.strokes[si];
       st.max_turn_raw = std::max(st.max_turn_raw, max_turn_angle(s.axes));
+      const std::vector<Vec3> raw_axes = s.axes;  // q' -> q per point
       s.axes = smoothed_axes(s.axes, o.smoothing_half_window);
+      steer_axes(s, raw_axes, pass, si, o.axis_cone, st);
       st.max_turn_smoothed = std::max(st.max_turn_smoothed, max_turn_angle(s.axes));
       assign_extrusion(s, o.step_over, o.filament_diameter);
       st.points += s.size();

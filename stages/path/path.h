@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mesh.h"
+#include "orientation.h"
 #include "ring_order.h"
 #include "rings.h"
 #include "toolpath.h"
@@ -19,6 +20,7 @@ struct PathOptions {
   double tau_max = 1.0;             // τ_u: thicker points are printed in passes
   double filament_diameter = 1.75;  // 2 r_m (Eq. 12)
   int smoothing_half_window = 2;    // Fig. 15: two before, two after
+  AxisCone axis_cone;               // the axes the machine reaches and the HT cone about q' -> q
   RingOrderOptions order;
   HeatGeodesicsOptions geodesics;
 };
@@ -38,12 +40,18 @@ struct PatchStatistics {
   std::size_t points = 0, strokes = 0, links = 0, rings = 0;
   std::size_t thickness_in_bounds = 0;  // points whose pass thickness lies in [τ_l, τ_u]
   std::size_t degenerate_axes = 0;      // q' = q: no direction; +Z used
+  std::size_t steered_axes = 0;         // tilted beyond axis_cone.max_tilt, steered back onto it
+  double max_tilt = 0;                  // radians from +Z, of the axes as planned (after steering)
   double max_turn_raw = 0, max_turn_smoothed = 0;  // radians between consecutive axes
   double length = 0;
 };
 
 // The passes of one patch, in print order (lower sub-layers first, the layer itself last).
 // `start` is where the nozzle comes from; the result's last point is where it ends.
+// Every axis is within options.axis_cone.max_tilt of +Z (steered_axis).
+// @throw InputError naming the layer, patch, pass, stroke, point and angles where an axis
+// cannot be brought within the tilt limit and the HT cone about q' -> q at once (the machine
+// could not print the point; post would find out only after the whole plan is made).
 std::vector<Pass> plan_patch(const LayerPatchView& patch, const Eigen::Vector3d& start, const PathOptions& options,
                              PatchStatistics* statistics = nullptr);
 

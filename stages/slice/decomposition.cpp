@@ -13,6 +13,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "error.h"
 #include "harmonic.h"
 #include "log.h"
 #include "mesh_geometry.h"
@@ -29,15 +30,22 @@ Points3 growth_normals(const TriangleMesh& mesh, const Eigen::Vector3d& growth) 
   return n;
 }
 
-// Cuts away the faces of a patch that touch a vertex below printed material (negative
-// thickness) and the vertices left unused; returns the faces removed.
-std::size_t trim_inside_printed(LayerPatch& p) {
+// Cuts away the faces of a patch that touch a vertex thinner than `below` (a negative
+// thickness: under printed material) and the vertices left unused; returns the share of the
+// patch's area removed.
+double trim_thinner_than(LayerPatch& p, double below) {
   std::vector<int> kept_faces;
-  for (Eigen::Index f = 0; f < p.mesh.F.rows(); ++f)
-    if (p.thickness(p.mesh.F(f, 0)) >= 0 && p.thickness(p.mesh.F(f, 1)) >= 0 && p.thickness(p.mesh.F(f, 2)) >= 0)
+  const Eigen::VectorXd area = face_areas(p.mesh);
+  double removed_area = 0;
+  if (p.mesh.F.rows() == 0) return 0;
+  for (Eigen::Index f = 0; f < p.mesh.F.rows(); ++f) {
+    if (p.thickness(p.mesh.F(f, 0)) >= below && p.thickness(p.mesh.F(f, 1)) >= below && p.thickness(p.mesh.F(f, 2)) >= below)
       kept_faces.push_back(static_cast<int>(f));
-  const std::size_t removed = static_cast<std::size_t>(p.mesh.F.rows()) - kept_faces.size();
-  if (removed == 0) return 0;
+    else
+      removed_area += area(f);
+  }
+  if (kept_faces.size() == static_cast<std::size_t>(p.mesh.F.rows())) return 0;
+  const double total = area.sum();
   std::vector<int> new_index(static_cast<std::size_t>(p.mesh.V.rows()), -1);
   int n = 0;
   for (int f : kept_faces)
@@ -60,7 +68,7 @@ std::size_t trim_inside_printed(LayerPatch& p) {
   out.on_boundary = boundary_vertices(out.mesh);
   out.clipped = true;
   p = std::move(out);
-  return removed;
+  return total > 0 ? removed_area / total : 1.0;
 }
 
 // The layer patches of one level: fill, harmonic map, clip to the part (patches in parallel).
@@ -115,6 +123,22 @@ double max_thickness(const std::vector<LayerPatch>& patches) {
   for (const auto& p : patches)
     if (p.thickness.size()) m = std::max(m, p.thickness.maxCoeff());
   return m;
+}
+
+// Vertices of a level's layers at least `tau` thick.
+long thick_vertices(const std::vector<LayerPatch>& patches, double tau) {
+  long n = 0;
+  for (const auto& p : patches) n += (p.thickness.array() >= tau).count();
+  return n;
+}
+
+// The median vertex thickness of a level's layers.
+double median_thickness(const std::vector<LayerPatch>& patches) {
+  std::vector<double> t;
+  for (const auto& p : patches) t.insert(t.end(), p.thickness.data(), p.thickness.data() + p.thickness.size());
+  if (t.empty()) return 0;
+  std::nth_element(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(t.size() / 2), t.end());
+  return t[t.size() / 2];
 }
 
 // Sub-layer passes (Fig. 18) and HT ratios (Eq. 1) once a level is final. `layer_thickness`
@@ -211,6 +235,26 @@ class SpeculativeBuilds {
   std::vector<std::unique_ptr<Guess>> guesses_;
 };
 
+// Where the decomposition ends: every vertex of the part above the last level (δ* > δ) must
+// lie within `tolerance` of what is printed, else part of the part would be left out.
+// @throw InputError naming the level, the farthest such vertex and its distance.
+void check_nothing_left(const field::FieldResult& field, const PrintedPart& printed, double delta, double tolerance,
+                        const std::string& why) {
+  std::vector<Eigen::Index> above;
+  for (Eigen::Index v = 0; v < field.mesh.V.rows(); ++v)
+    if (field.delta(v) > delta) above.push_back(v);
+  std::vector<double> distance(above.size());
+  tbb::parallel_for(std::size_t{0}, above.size(), [&](std::size_t i) {
+    distance[i] = std::abs(printed.exact_distance(field.mesh.V.row(above[i]).transpose()).distance);
+  });
+  const auto far = std::max_element(distance.begin(), distance.end());  // the first of equals: deterministic
+  if (far == distance.end() || *far <= tolerance) return;
+  const Eigen::RowVector3d p = field.mesh.V.row(above[static_cast<std::size_t>(far - distance.begin())]);
+  throw InputError("the decomposition ends below part of the part: " + why + ", but the part's vertex at (" +
+                   std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " + std::to_string(p.z()) + ") lies " +
+                   std::to_string(*far) + " mm from everything printed (more than τ_u = " + std::to_string(tolerance) + " mm)");
+}
+
 // The printed part at the start: S0, the base faces, growing upwards.
 void add_base(PrintedPart& printed, const field::FieldResult& field) {
   std::vector<int> faces;
@@ -287,7 +331,23 @@ Decomposition decompose(const field::FieldResult& field, const harmonic::SolidCl
     LevelRecord record;
     Build b;
     std::shared_ptr<const Following> next;  // of the last build
-    bool reached_top = false;
+    // Eq. 11 as a bracketed search: `thin` is the largest interval tried whose layer is
+    // thinner than τ_l somewhere, `over` the smallest after which most of the level (its
+    // median vertex) is thicker than τ_u: an overshoot. Eq. 11's step from a near-zero or
+    // negative minimum (at most four times) compounds, and one patch dipping into printed
+    // material sent a whole level 37 mm up, over the ogre's head, or left the horse's neck
+    // to one 40 mm layer. Between the two the interval is bisected.
+    // Should Eq. 11 give up, the level falls back to the thin build with the most vertices at
+    // least τ_l thick (ties: the first), its thinner faces cut away.
+    double thin = 0, over = std::numeric_limits<double>::infinity();
+    struct Fallback {
+      Build build;
+      std::shared_ptr<const Following> next;
+      double interval = 0;
+      long thick = 0;
+    };
+    std::optional<Fallback> fallback;
+    bool reached_top = false, gave_up = false;
     for (int attempt = 0;; ++attempt) {
       std::optional<Build> guessed = attempt == 0 ? guesses.take(delta, interval) : std::nullopt;
       if (guessed)
@@ -306,29 +366,95 @@ Decomposition decompose(const field::FieldResult& field, const harmonic::SolidCl
       measure(b.patches, printed);
       record.min_thickness = min_thickness(b.patches);
       if (attempt == 0) record.intersected = record.min_thickness < 0;
-      if (record.min_thickness >= o.tau_min || attempt == o.max_rectifications) break;
-      // Eq. 11: Δδ' = Δδ · τ_l / τ_min; a layer that dips below what is printed (τ_min <= 0)
-      // or nearly touches it grows by at most four times per rebuild.
-      const double factor = record.min_thickness > o.tau_min / 4 ? o.tau_min / record.min_thickness : 4.0;
-      if (delta + interval * factor >= surface.delta_max) {
-        reached_top = true;
+      const bool thick_enough = record.min_thickness >= o.tau_min;
+      const bool overshoot = thin > 0 && median_thickness(b.patches) > o.tau_max;
+      if (thick_enough && !overshoot) break;
+      if (attempt == o.max_rectifications) {
+        // Out of rebuilds. An overshoot falls back to the thin side of the bracket, whose
+        // faces thinner than τ_l are cut below (the next level prints there).
+        if (overshoot) {
+          b = std::move(fallback->build), next = fallback->next, interval = fallback->interval, gave_up = true;
+          record.min_thickness = min_thickness(b.patches);
+        }
         break;
       }
-      interval *= factor;
+      double proposed;
+      if (overshoot) {
+        over = interval;
+        proposed = 0.5 * (thin + over);
+      } else {
+        thin = interval;
+        if (const long thick = thick_vertices(b.patches, o.tau_min); !fallback || thick > fallback->thick)
+          fallback = Fallback{b, next, interval, thick};
+        // Eq. 11: Δδ' = Δδ · τ_l / τ_min; a layer that dips below what is printed (τ_min <= 0)
+        // or nearly touches it grows by at most four times per rebuild, and never past an
+        // interval known to overshoot.
+        const double factor = record.min_thickness > o.tau_min / 4 ? o.tau_min / record.min_thickness : 4.0;
+        proposed = std::isfinite(over) ? std::min(interval * factor, 0.5 * (thin + over)) : interval * factor;
+      }
+      if (delta + proposed >= surface.delta_max) {
+        reached_top = true;
+        // The field running across a flat top: the best thin build keeps what it can print
+        // (the rim of a top face, where the last layer runs below it).
+        if (fallback->thick > 0) {
+          b = std::move(fallback->build), next = fallback->next, interval = fallback->interval, gave_up = true;
+          record.min_thickness = min_thickness(b.patches);
+        }
+        break;
+      }
+      interval = proposed;
       ++record.rectifications;
     }
     // A level that cannot be made thick enough before δ_max and is thinner than τ_l
     // everywhere prints nothing new (the field running across a flat top, whose layers lie
-    // on the top face itself): the decomposition ends below it.
-    if (reached_top && max_thickness(b.patches) < o.tau_min) {
+    // on the top face itself): the decomposition ends below it, provided nothing of the part
+    // is left above what is printed.
+    if (reached_top && !gave_up) {  // thinner than τ_l everywhere
+      check_nothing_left(field, printed, delta, o.tau_max, "level δ = " + std::to_string(b.level.delta) +
+                                                             " is thinner than τ_l everywhere and Eq. 11 reaches δ_max");
       ++d.dropped_top_levels;
       break;
     }
-    if (record.min_thickness < 0) {
-      for (auto& p : b.patches)
-        if (const std::size_t removed = trim_inside_printed(p)) ++d.trimmed_patches, d.trimmed_faces += removed;
+    // Faces under printed material (Fig. 11) are cut away. Deeper than τ_l, that is a layer
+    // dipping into the part printed already, and at most max_trimmed_share of a patch's area
+    // may go; within τ_l the layer coincides with printed material to printing accuracy (a
+    // flat top's layers lying on the top face), as does a patch thinner than τ_l everywhere,
+    // which prints nothing of its own. Where Eq. 11 gave up (the thin side of the bracket is
+    // kept), faces thinner than τ_l are cut away too. What is cut away thin is left to the
+    // next level, measured against what is printed without it.
+    if (record.min_thickness < o.tau_min) {
+      for (std::size_t i = 0; i < b.patches.size(); ++i) {
+        LayerPatch& p = b.patches[i];
+        if (p.thickness.size() == 0) continue;
+        const double deepest = p.thickness.minCoeff(), thickest = p.thickness.maxCoeff();
+        if (thickest < o.tau_min) {
+          ++d.thin_patches_left, d.thin_faces_left += static_cast<std::size_t>(p.mesh.F.rows());
+          p.mesh.F.resize(0, 3);
+          continue;
+        }
+        if (deepest >= (gave_up ? o.tau_min : 0.0)) continue;
+        const Eigen::Index faces = p.mesh.F.rows();
+        if (const double share = trim_thinner_than(p, -o.tau_min); share > o.max_trimmed_share)
+          throw InputError("level δ = " + std::to_string(b.level.delta) + " (layer " + std::to_string(d.levels.size()) +
+                           "), patch " + std::to_string(i) + ": " + std::to_string(100 * share) +
+                           " % of its area lies deeper than τ_l under printed material (down to " + std::to_string(-deepest) +
+                           " mm) after " + std::to_string(record.rectifications) +
+                           " Eq. 11 rebuilds, more than slice.max_trimmed_share = " + std::to_string(o.max_trimmed_share));
+        trim_thinner_than(p, 0.0);
+        if (p.mesh.F.rows() < faces) ++d.trimmed_patches, d.trimmed_faces += static_cast<std::size_t>(faces - p.mesh.F.rows());
+        if (!gave_up) continue;
+        const Eigen::Index before = p.mesh.F.rows();
+        trim_thinner_than(p, o.tau_min);
+        d.thin_faces_left += static_cast<std::size_t>(before - p.mesh.F.rows());
+      }
       std::erase_if(b.patches, [](const LayerPatch& p) { return p.mesh.F.rows() == 0; });
       record.min_thickness = min_thickness(b.patches);
+    }
+    if (b.patches.empty()) {  // nothing of this level is printed: the next level starts from the same δ
+      delta = b.level.delta;
+      step = contours::next_level(surface, delta, below, o.choice);
+      ++d.empty_levels;
+      continue;
     }
     record.delta = b.level.delta;
     record.interval = interval;
@@ -338,6 +464,7 @@ Decomposition decompose(const field::FieldResult& field, const harmonic::SolidCl
     accept(d, printed, record, b, b.level.mean_thickness, o.tau_max);
     progress.update(static_cast<long>(delta * 1000));
   }
+  check_nothing_left(field, printed, delta, o.tau_max, "no level above δ = " + std::to_string(delta) + " (Eq. 10 reaches δ_max)");
   return d;
 }
 

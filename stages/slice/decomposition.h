@@ -21,6 +21,9 @@ struct DecompositionOptions {
   double tau_max = 1.0;   // τ_u: thicker than this needs sub-layer passes (Fig. 18)
   int max_rectifications = 6;
   double outside_tolerance = 0.1;  // layer vertices farther outside the part are clipped
+  // Largest share of a layer patch's area that may be cut away (under printed material, or
+  // thinner than τ_l where Eq. 11 cannot rectify the level); more is an error.
+  double max_trimmed_share = 0.05;
   PrintedPartOptions grid;
   // Planar mode (the baseline of Fig. 27): the field is the height and every interval is
   // this, with no Eq. 10 or Eq. 11. 0: curved mode.
@@ -51,12 +54,22 @@ struct Decomposition {
   std::vector<LevelRecord> levels;
   std::size_t intersections = 0;  // final layers with a vertex below printed material
   // Layers that still dipped into printed material after Eq. 11 (rebuilds exhausted, or the
-  // top reached): the faces inside were cut away, since that material is printed already.
+  // top reached): the faces inside were cut away, since that material is printed already;
+  // and where Eq. 11 gave up (a thicker interval overshoots τ_u everywhere) the faces thinner
+  // than τ_l, which the next level prints. At most max_trimmed_share of a patch's area.
   std::size_t trimmed_patches = 0;
   std::size_t trimmed_faces = 0;
   std::size_t dropped_top_levels = 0;  // a last level thinner than τ_l everywhere, not kept
+  // Where Eq. 11 gave up on a level (a thicker interval overshoots τ_u everywhere): faces
+  // thinner than τ_l cut away and left to the next level, whole patches among them, and
+  // levels of which nothing was left.
+  std::size_t thin_faces_left = 0, thin_patches_left = 0, empty_levels = 0;
 };
 
+// @param field the part, δ* and its base (mm)
+// @param solid the part, to clip layers that leave it
+// @throw InputError naming the level and patch where more than options.max_trimmed_share of a
+// patch would be cut away, or where the decomposition would end below part of the part.
 Decomposition decompose(const field::FieldResult& field, const harmonic::SolidClipper& solid,
                         const DecompositionOptions& options);
 

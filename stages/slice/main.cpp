@@ -19,6 +19,9 @@ namespace {
 std::vector<ParamSpec> slice_params() {
   return {
       integer_param("max_rectifications", 6, 0, 50, "Eq. 11 rebuilds of a level at most"),
+      number_param("max_trimmed_share", 0.05, 0.0, 1.0, "",
+                   "largest share of a layer patch's area that may be cut away (under printed material, or thinner than "
+                   "tau_min where Eq. 11 cannot rectify the level); more stops the stage with an error naming the level"),
       optional_number_param("voxel_mm", 0.0, 10.0, "mm", "thickness grid voxel (default: 2 process.tau_min_mm)", true),
       optional_number_param("band_mm", 0.0, 100.0, "mm",
                             "thickness grid band: distances are exact up to it (default: 4 process.tau0_mm)", true),
@@ -39,6 +42,7 @@ void run(const StageContext& ctx) {
   o.tau_min = ctx.process.number("tau_min_mm");
   o.tau_max = ctx.process.number("tau_max_mm");
   o.max_rectifications = static_cast<int>(ctx.params.integer("max_rectifications"));
+  o.max_trimmed_share = ctx.params.number("max_trimmed_share");
   // Distances are exact whatever the voxel (closest-triangle indices + descent, trees beyond
   // the band); measured on the bunny, 2 τ_l gives the same thicknesses as τ_l in half the time.
   o.grid.voxel_size = ctx.params.optional_number("voxel_mm").value_or(2 * o.tau_min);
@@ -46,7 +50,13 @@ void run(const StageContext& ctx) {
   o.grid.use_grid = ctx.params.choice("thickness_queries") == "grid";
   if (!(o.grid.voxel_size > 0) || !(o.grid.band > 2 * o.grid.voxel_size))
     throw InputError("slice.voxel_mm must be positive and slice.band_mm more than two voxels");
-  const slice::Decomposition curved = slice::decompose(f, solid, o);
+  const slice::Decomposition curved = [&] {
+    try {
+      return slice::decompose(f, solid, o);
+    } catch (const InputError& e) {
+      throw InputError(ctx.inputs.at(0).string() + ": " + e.what());
+    }
+  }();
   slice::Decomposition planar;
   if (ctx.params.boolean("planar_baseline") && !curved.levels.empty()) {
     slice::DecompositionOptions p = o;

@@ -44,6 +44,9 @@ nlohmann::json slice_report(const Decomposition& c, const Decomposition& p, doub
                  {"dropped_top_levels", c.dropped_top_levels},
                  {"trimmed_patches", c.trimmed_patches},
                  {"trimmed_faces", c.trimmed_faces},
+                 {"thin_faces_left", c.thin_faces_left},
+                 {"thin_patches_left", c.thin_patches_left},
+                 {"empty_levels", c.empty_levels},
                  {"rectifications", rect}};
   j["ht"] = {{"threshold", threshold}, {"curved", ht_summary(c, threshold)}, {"planar", ht_summary(p, threshold)}};
   j["ht"]["planar"]["layer_count"] = p.levels.size();
