@@ -1,6 +1,8 @@
 #include "decomposition.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
@@ -123,6 +125,31 @@ double max_thickness(const std::vector<LayerPatch>& patches) {
   for (const auto& p : patches)
     if (p.thickness.size()) m = std::max(m, p.thickness.maxCoeff());
   return m;
+}
+
+// Vertices thicker than τ_u whose sub-layer pass points (Fig. 18: q' + (k/n)(q - q'),
+// k = 1 .. n-1) leave the part: their supporting point is across free space (another leg).
+std::size_t passes_outside(const std::vector<LayerPatch>& patches, const harmonic::SolidClipper& solid, double tau_max,
+                           double tolerance) {
+  std::size_t count = 0;
+  for (const auto& p : patches)
+    count += tbb::parallel_reduce(
+        tbb::blocked_range<Eigen::Index>(0, p.mesh.V.rows()), std::size_t{0},
+        [&](const tbb::blocked_range<Eigen::Index>& r, std::size_t c) {
+          for (Eigen::Index v = r.begin(); v != r.end(); ++v) {
+            if (!(p.thickness(v) > tau_max)) continue;
+            const int n = static_cast<int>(std::ceil(p.thickness(v) / tau_max));
+            const Eigen::RowVector3d q = p.mesh.V.row(v), s = p.support.row(v);
+            for (int k = 1; k < n; ++k)
+              if (solid.outside(s + (double(k) / n) * (q - s), tolerance)) {
+                ++c;
+                break;
+              }
+          }
+          return c;
+        },
+        std::plus<>());
+  return count;
 }
 
 // Vertices of a level's layers at least `tau` thick.
@@ -456,6 +483,7 @@ Decomposition decompose(const field::FieldResult& field, const harmonic::SolidCl
       ++d.empty_levels;
       continue;
     }
+    d.passes_outside += passes_outside(b.patches, solid, o.tau_max, o.outside_tolerance);
     record.delta = b.level.delta;
     record.interval = interval;
     below = next->below;

@@ -64,6 +64,8 @@ struct Decomposition {
   // thinner than τ_l cut away and left to the next level, whole patches among them, and
   // levels of which nothing was left.
   std::size_t thin_faces_left = 0, thin_patches_left = 0, empty_levels = 0;
+  // Vertices thicker than τ_u whose sub-layer pass points would leave the part (Fig. 18).
+  std::size_t passes_outside = 0;
 };
 
 // @param field the part, δ* and its base (mm)

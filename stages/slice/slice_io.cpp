@@ -47,6 +47,7 @@ nlohmann::json slice_report(const Decomposition& c, const Decomposition& p, doub
                  {"thin_faces_left", c.thin_faces_left},
                  {"thin_patches_left", c.thin_patches_left},
                  {"empty_levels", c.empty_levels},
+                 {"passes_outside", c.passes_outside},
                  {"rectifications", rect}};
   j["ht"] = {{"threshold", threshold}, {"curved", ht_summary(c, threshold)}, {"planar", ht_summary(p, threshold)}};
   j["ht"]["planar"]["layer_count"] = p.levels.size();
