@@ -42,11 +42,14 @@ std::optional<Eigen::Vector3d> steered_axis(const Eigen::Vector3d& axis, const E
                                             const AxisCone& cone) {
   const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
   if (angle_between(axis, z) <= cone.max_tilt) return axis;
-  const Eigen::Vector3d nearest = at_tilt(axis, cone.max_tilt, support_direction);
+  // Steered just inside the limit (10 µrad), so that the G*-code's rounded rotation vector and
+  // the machine's inverse kinematics still find it within a table limit equal to max_tilt.
+  const double tilt = cone.max_tilt - 1e-5;
+  const Eigen::Vector3d nearest = at_tilt(axis, tilt, support_direction);
   if (angle_between(nearest, support_direction) <= cone.max_off_support) return nearest;
   const Eigen::Vector3d s = angle_between(support_direction, z) <= cone.max_tilt
                                 ? support_direction
-                                : Eigen::Vector3d(at_tilt(support_direction, cone.max_tilt, axis));
+                                : Eigen::Vector3d(at_tilt(support_direction, tilt, axis));
   if (angle_between(s, support_direction) <= cone.max_off_support) return s;
   return std::nullopt;
 }
