@@ -34,11 +34,12 @@ std::filesystem::path demo_run() {
     std::filesystem::create_directories(root);
     const int lock = ::open((root / "demo.lock").c_str(), O_CREAT | O_RDWR, 0644);
     ::flock(lock, LOCK_EX);
-    const auto r = test::run_program("isolayer", {"run", demo_part(), "-o", (root / "demo").string(), "-q", "--set", "verify.accept=true"},
+    const auto r = test::run_program("isolayer", {"run", demo_part(), "-o", (root / "demo").string(), "-q"},
                                      {"SOURCE_DATE_EPOCH=1700000000"});
     ::flock(lock, LOCK_UN);
     ::close(lock);
-    EXPECT_EQ(r.status, 0) << r.err;
+    // A finished run either way: exit 3 says the plan fails its verification, which is not what is tested here.
+    EXPECT_TRUE(r.status == 0 || r.status == 3) << r.err;
     return root / "demo";
   }();
   return dir;
@@ -263,9 +264,10 @@ TEST(Sidecars, ParaViewLoadsEveryOneWithTheArtefactsValues) {
 
 TEST(Plots, ARunWithPlotsWritesThePictures) {
   const auto dir = demo_copy();
-  const auto r = test::run_program("isolayer", {"run", demo_part(), "-o", dir.string(), "-q", "--plots", "--set", "verify.accept=true"},
+  const auto r = test::run_program("isolayer", {"run", demo_part(), "-o", dir.string(), "-q", "--plots"},
                                    {"SOURCE_DATE_EPOCH=1700000000"});
-  ASSERT_EQ(r.status, 0) << r.err;
+  // The plots are drawn for a plan that fails its verification (exit 3) too.
+  ASSERT_TRUE(r.status == 0 || r.status == 3) << r.err;
   for (const char* png : {"ht_histograms.png", "thickness_per_layer.png", "layers.png", "field.png"}) {
     SCOPED_TRACE(png);
     const test::Image image = test::read_png(dir / png);

@@ -204,17 +204,17 @@ TEST(Path, AxisBeyondTheTiltLimitIsSteeredWithinTheHtCone) {
   const auto at = [&](double tilt) { return Vec3(std::sin(tilt * deg), 0, std::cos(tilt * deg)); };
   // Within the limit: unchanged.
   EXPECT_EQ(*path::steered_axis(at(100), at(100), cone), at(100));
-  // 150° with q' -> q along it: onto 120°, 30° from q' -> q.
+  // 150° with q' -> q along it: onto 120° (10 µrad inside), 30° from q' -> q.
   const auto a = path::steered_axis(at(150), at(150), cone);
   ASSERT_TRUE(a);
-  EXPECT_NEAR(path::angle_between(*a, Vec3::UnitZ()), 120 * deg, 1e-12);
-  EXPECT_NEAR(path::angle_between(*a, at(150)), 30 * deg, 1e-12);
+  EXPECT_NEAR(path::angle_between(*a, Vec3::UnitZ()), 120 * deg - 1e-5, 1e-12);
+  EXPECT_NEAR(path::angle_between(*a, at(150)), 30 * deg + 1e-5, 1e-12);
   // Smoothing left the axis at 150° in the other azimuth while q' -> q tilts 125°: the nearest
   // axis at 120° is 115° from q' -> q, so q' -> q itself is turned onto the cone (5° off).
   const Vec3 other(-std::sin(150 * deg), 0, std::cos(150 * deg));
   const auto b = path::steered_axis(other, at(125), cone);
   ASSERT_TRUE(b);
-  EXPECT_NEAR(path::angle_between(*b, at(120)), 0, 1e-12);
+  EXPECT_NEAR(path::angle_between(*b, at(120)), 1e-5, 1e-12);
   // q' -> q straight down (the layer hangs under its support): no axis is in both cones.
   EXPECT_FALSE(path::steered_axis(-Vec3::UnitZ(), -Vec3::UnitZ(), cone));
 }

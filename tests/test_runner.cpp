@@ -106,7 +106,7 @@ TEST(Runner, RunsThenResumesWithoutRedoingWork) {
   EXPECT_EQ(test::files_in(out),
             (std::vector<std::string>{"contours.h5", "contours.xmf", "field.h5", "field.xmf", "fill.h5", "fill.xmf",
                                       "harmonic.h5", "harmonic.xmf", "path.h5", "path.xmf", "post.h5", "print.bc.gcode",
-                                      "print.gcode", "print.html", "report.json", "slice.h5", "slice.xmf"}));
+                                      "print.gcode", "print.html", "report.json", "slice.h5", "slice.xmf", "verify.h5"}));
   EXPECT_TRUE(nlohmann::json::parse(test::read_text(out / "report.json"))["gcode"].contains("estimated_time_s"));
   const auto report = nlohmann::json::parse(test::read_text(out / "report.json"));
   EXPECT_EQ(report["model"]["file"], "mushroom.stl");
@@ -127,14 +127,14 @@ TEST(Runner, RunsThenResumesWithoutRedoingWork) {
   EXPECT_NE(second.err.find("field: up to date"), std::string::npos) << second.err;
   EXPECT_EQ(hash_file(out / "field.h5"), before);
 
-  const auto changed = run_demo(out, {"--set", "field.heat_time_factor=2"});
+  const auto changed = run_demo(out, {"--set", "field.base_angle_deg=2"});
   ASSERT_EQ(changed.status, 0) << changed.err;
   EXPECT_NE(changed.err.find("field: running (parameters changed)"), std::string::npos) << changed.err;
   EXPECT_NE(hash_file(out / "field.h5"), before);
 
-  const auto forced = run_demo(out, {"--set", "field.heat_time_factor=2", "--force"});
+  const auto forced = run_demo(out, {"--set", "field.base_angle_deg=2", "--force"});
   EXPECT_NE(forced.err.find("field: running (forced)"), std::string::npos) << forced.err;
-  const auto from = run_demo(out, {"--set", "field.heat_time_factor=2", "--from", "field"});
+  const auto from = run_demo(out, {"--set", "field.base_angle_deg=2", "--from", "field"});
   EXPECT_NE(from.err.find("field: running (forced)"), std::string::npos) << from.err;
 }
 

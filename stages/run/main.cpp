@@ -122,5 +122,10 @@ int main(int argc, char** argv) {
   if (!from.empty()) o.from = from;
   if (!only.empty()) o.only = only;
   const int status = run::run_pipeline(o);
-  return status == kExitOk && with_plots ? plots(o.out_dir, o.quiet) : status;
+  // A plan that fails its verification is written whole: its plots are wanted all the more.
+  if (with_plots && (status == kExitOk || status == kExitPlanRejected)) {
+    const int drawn = plots(o.out_dir, o.quiet);
+    return drawn != kExitOk ? drawn : status;
+  }
+  return status;
 }
