@@ -7,17 +7,18 @@ and the verifier's figures from each run's report.json.
 MODEL is a file name in --models (default ../shared/models) or a path. Prints one markdown row per
 model: layers, deposited volume over the part's, coverage, bead samples outside, unsupported bead
 area against planar slicing's, head collisions, verdict, the verify stage's time and the whole
-run's. A run that fails its verification (exit 3) is a row like any other; any other failure
-stops the script.
+run's. A run that fails its verification (exit 3) is a row like any other, a part refused with
+a reason (exit 2) a row with that reason; any other failure stops the script.
 """
 import argparse
 import json
 import os
+import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from run import ROOT, timed  # noqa: E402
+from run import ROOT  # noqa: E402
 
 MODELS = ["bunny.obj", "kitten.obj", "y_branch.obj", "cow.obj", "ring.obj", "arch_ring.obj", "mushroom.obj",
           "tilted_cylinder.obj", "overhang_t.obj", "horse.obj", "ogre.obj", "nefertiti.obj", "igea.obj",
@@ -53,9 +54,16 @@ def main():
             cmd = [os.path.join(a.build, "bin", "isolayer"), "run", path, "-o", out, "-q", "--force"]
             for s in a.set:
                 cmd += ["--set", s]
-            wall, _, _, _ = timed(cmd, f"isolayer run {m}", ok=(0, 3))
+            p = subprocess.run(["/usr/bin/time", "-f", "%e"] + cmd, capture_output=True, text=True)
+            lines = p.stderr.strip().splitlines()
+            if p.returncode == 2:
+                why = next((l for l in lines if l.startswith("isolayer-")), lines[0])
+                print(f"| {name} | refused: {why} |", flush=True)
+                continue
+            if p.returncode not in (0, 3):
+                raise SystemExit(f"verify.py: isolayer run {m} failed (exit {p.returncode}):\n{p.stderr[-3000:]}")
             with open(os.path.join(out, "report.json")) as f:
-                print(row(name, json.load(f), wall), flush=True)
+                print(row(name, json.load(f), float(lines[-1])), flush=True)
 
 
 if __name__ == "__main__":

@@ -181,6 +181,7 @@ TEST(Slice, TrimmingMoreThanTheShareIsAnErrorNamingTheLevel) {
   o.fill.target_edge = 1.0;
   o.max_rectifications = 0;
   o.max_trimmed_share = 0;
+  o.tau_max = 0.35;  // dips deeper than this count: with no rebuilds the demo's cap layer dips more
   try {
     slice::decompose(f, solid, o);
     FAIL() << "no layer was trimmed";

@@ -442,9 +442,10 @@ Decomposition decompose(const field::FieldResult& field, const harmonic::SolidCl
       ++d.dropped_top_levels;
       break;
     }
-    // Faces under printed material (Fig. 11) are cut away. Deeper than τ_l, that is a layer
-    // dipping into the part printed already, and at most max_trimmed_share of a patch's area
-    // may go; within τ_l the layer coincides with printed material to printing accuracy (a
+    // Faces under printed material (Fig. 11) are cut away. Deeper than τ_u (a layer's largest
+    // thickness), that is a layer dipping into the part printed already, its shape wrong, and at
+    // most max_trimmed_share of a patch's area may go (shallower dips are overlaps of less than a
+    // layer, which cutting mends: the ring's top levels dip 0.38 mm over 44 % of a patch); within τ_l the layer coincides with printed material to printing accuracy (a
     // flat top's layers lying on the top face), as does a patch thinner than τ_l everywhere,
     // which prints nothing of its own. Where Eq. 11 gave up (the thin side of the bracket is
     // kept), faces thinner than τ_l are cut away too. What is cut away thin is left to the
@@ -461,10 +462,10 @@ Decomposition decompose(const field::FieldResult& field, const harmonic::SolidCl
         }
         if (deepest >= (gave_up ? o.tau_min : 0.0)) continue;
         const Eigen::Index faces = p.mesh.F.rows();
-        if (const double share = trim_thinner_than(p, -o.tau_min); share > o.max_trimmed_share)
+        if (const double share = trim_thinner_than(p, -o.tau_max); share > o.max_trimmed_share)
           throw InputError("level δ = " + std::to_string(b.level.delta) + " (layer " + std::to_string(d.levels.size()) +
                            "), patch " + std::to_string(i) + ": " + std::to_string(100 * share) +
-                           " % of its area lies deeper than τ_l under printed material (down to " + std::to_string(-deepest) +
+                           " % of its area lies deeper than τ_u under printed material (down to " + std::to_string(-deepest) +
                            " mm) after " + std::to_string(record.rectifications) +
                            " Eq. 11 rebuilds, more than slice.max_trimmed_share = " + std::to_string(o.max_trimmed_share));
         trim_thinner_than(p, 0.0);

@@ -20,8 +20,8 @@ std::vector<ParamSpec> slice_params() {
   return {
       integer_param("max_rectifications", 6, 0, 50, "Eq. 11 rebuilds of a level at most"),
       number_param("max_trimmed_share", 0.05, 0.0, 1.0, "",
-                   "largest share of a layer patch's area that may be cut away (under printed material, or thinner than "
-                   "tau_min where Eq. 11 cannot rectify the level); more stops the stage with an error naming the level"),
+                   "largest share of a layer patch's area that may lie deeper than process.tau_max_mm under printed material "
+                   "(cut away); more stops the stage with an error naming the level"),
       optional_number_param("voxel_mm", 0.0, 10.0, "mm", "thickness grid voxel (default: 2 process.tau_min_mm)", true),
       optional_number_param("band_mm", 0.0, 100.0, "mm",
                             "thickness grid band: distances are exact up to it (default: 4 process.tau0_mm)", true),
