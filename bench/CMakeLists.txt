@@ -7,5 +7,5 @@ target_link_libraries(isolayer-bench-field PRIVATE isolayer_field isolayer_meshi
 # grid thickness queries, harmonic solve, ring extraction).
 find_package(benchmark REQUIRED)
 add_executable(isolayer-bench-kernels bench_kernels.cpp)
-target_link_libraries(isolayer-bench-kernels PRIVATE isolayer_meshio isolayer_slice isolayer_harmonic isolayer_path
+target_link_libraries(isolayer-bench-kernels PRIVATE isolayer_meshio isolayer_printed_part isolayer_harmonic isolayer_path
   isolayer_test_support benchmark::benchmark)

@@ -47,7 +47,7 @@ void thickness_queries(benchmark::State& state) {
     layer.V(v, 2) = 0.8 * std::sin(layer.V(v, 0) / 3) * std::cos(layer.V(v, 1) / 4);
   // range(1): 1 = the OpenVDB grid's closest-triangle indices, 0 = the surface trees alone
   // (the slice stage's default); both exact.
-  slice::PrintedPart part({0.6, 2.0, state.range(1) != 0});
+  part::PrintedPart part({0.6, 2.0, state.range(1) != 0});
   part.add_surface(layer, face_normals(layer));
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> xy(-25, 25), h(0.3, 1.5);

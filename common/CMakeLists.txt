@@ -12,6 +12,18 @@ target_link_libraries(isolayer_common PUBLIC Eigen3::Eigen TBB::tbb
 file(GLOB schema_files ${PROJECT_SOURCE_DIR}/schemas/*.json)
 isolayer_embed(isolayer_common ${schema_files} ${PROJECT_SOURCE_DIR}/pipelines/default.toml)
 
+# The printed part and its distance queries (slice's thickness, post's travels, path's head
+# clearance, verify's nearest triangles): exact nearest-triangle trees per printed surface,
+# free of OpenVDB, and the narrow-band grid that grows layer by layer, whose OpenVDB headers
+# only printed_part.cpp sees.
+add_library(isolayer_surface_trees STATIC printed_part/surface_trees.cpp)
+target_include_directories(isolayer_surface_trees PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/printed_part)
+target_link_libraries(isolayer_surface_trees PUBLIC isolayer_common)
+
+find_package(OpenVDB REQUIRED)
+add_library(isolayer_printed_part STATIC printed_part/printed_part.cpp)
+target_link_libraries(isolayer_printed_part PUBLIC isolayer_surface_trees PRIVATE OpenVDB::openvdb)
+
 # Mesh input and validation through CGAL, kept in its own library so that only the code
 # that reads meshes pays for CGAL's headers.
 add_library(isolayer_meshio STATIC mesh_io.cpp mesh_file_checks.cpp cgal_surface.cpp)

@@ -36,10 +36,11 @@ isolayer_test(test_contours SOURCES test_contours.cpp LIBS isolayer_contours_io 
 isolayer_test(test_advancing_front SOURCES test_advancing_front.cpp LIBS isolayer_fill)
 isolayer_test(test_fill_flatten SOURCES test_fill_flatten.cpp LIBS isolayer_contours isolayer_field isolayer_fill isolayer_harmonic isolayer_meshio CGAL::CGAL)
 isolayer_test(test_layers SOURCES test_layers.cpp LIBS isolayer_contours isolayer_field isolayer_fill_io isolayer_harmonic_io nlohmann_json::nlohmann_json)
-isolayer_test(test_printed_part SOURCES test_printed_part.cpp LIBS isolayer_slice isolayer_meshio)
+isolayer_test(test_printed_part SOURCES test_printed_part.cpp LIBS isolayer_printed_part isolayer_meshio)
 isolayer_test(test_slice SOURCES test_slice.cpp LIBS isolayer_slice_decomposition isolayer_meshio isolayer_test_csg nlohmann_json::nlohmann_json)
 isolayer_test(test_post SOURCES test_post.cpp LIBS isolayer_post_io isolayer_runner nlohmann_json::nlohmann_json)
-isolayer_test(test_path SOURCES test_path.cpp LIBS isolayer_path_io isolayer_slice)
+isolayer_test(test_path SOURCES test_path.cpp LIBS isolayer_path_io isolayer_printed_part)
+isolayer_test(test_clearance SOURCES test_clearance.cpp LIBS isolayer_path)
 
 # Seeing the plan: `isolayer inspect`, the sidecars opened by ParaView (pvbatch), the plots and
 # the HTML viewer in headless Chromium; external.cpp runs those Debian tools and reads PNGs.

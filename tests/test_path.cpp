@@ -100,7 +100,7 @@ TEST(Path, LayerOverATiltedLayerTiltsTheNozzle) {
   const Eigen::Matrix3d rot = Eigen::AngleAxisd(tilt, Vec3::UnitY()).toRotationMatrix();
   TriangleMesh below = test::disk(30, 30);
   for (Eigen::Index v = 0; v < below.V.rows(); ++v) below.V.row(v) = (rot * Vec3(below.V.row(v))).transpose();
-  slice::PrintedPart part({0.3, 2.0});
+  part::PrintedPart part({0.3, 2.0});
   part.add_surface(below, n.transpose().replicate(below.F.rows(), 1));
   // The layer: a disk in the tilted plane, lifted by 0.7 mm along its normal.
   const Layer l = disk_layer(8, 16, 0.0, [](const Vec3& p) { return p; });

@@ -24,9 +24,9 @@ using isolayer::Faces;
 using isolayer::Points3;
 using isolayer::TriangleMesh;
 using isolayer::Vertices;
-using isolayer::slice::PrintedPart;
-using isolayer::slice::PrintedPartOptions;
-using isolayer::slice::Thickness;
+using isolayer::part::PrintedPart;
+using isolayer::part::PrintedPartOptions;
+using isolayer::part::Thickness;
 using Vec3 = Eigen::Vector3d;
 
 struct Surface {

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 #include "error.h"
 #include "log.h"
@@ -15,6 +16,7 @@
 #include "path_io.h"
 #include "slice_io.h"
 #include "stage_cli.h"
+#include "surface_trees.h"
 
 using namespace isolayer;
 
@@ -34,6 +36,17 @@ std::vector<ParamSpec> path_params() {
                    "default): axes beyond it are steered back within it and within the HT cone acos(1 / process.ht_threshold) "
                    "about q' -> q, or refused with an error naming the point",
                    true),
+      bool_param("head_clearance", true,
+                 "choose each axis for head clearance: where the head (the cone path.head_*) would meet material printed "
+                 "before the layer patch or the plate, the nearest axis inside the HT cone about q' -> q that keeps it clear"),
+      number_param("head_tip_radius_mm", 0.5, 0.0, 100.0, "mm", "radius of the nozzle cone at the tip", true),
+      number_param("head_half_angle_deg", 30.0, 0.0, 89.0, "deg", "half-angle of the nozzle cone"),
+      number_param("head_length_mm", 10.0, 0.0, 1000.0, "mm", "length of the nozzle cone along the axis", true),
+      number_param("head_tolerance_mm", 0.25, 0.0, 10.0, "mm",
+                   "the cone's tip radius is shrunk by this: closer contact is not a collision (verify.collision_tolerance_mm)"),
+      number_param("head_resolution_mm", 0.1, 0.0, 10.0, "mm",
+                   "a collision shallower than this may be reported where there is none; none deeper is missed", true),
+      integer_param("axis_candidates", 150, 1, 100000, "supported axes tried per point whose head is not clear"),
   };
 }
 
@@ -50,7 +63,18 @@ path::PathOptions options_from(const StageContext& ctx) {
   o.geodesics.time_factor = ctx.params.number("heat_time_factor");
   o.axis_cone.max_tilt = ctx.params.number("max_tilt_deg") * M_PI / 180;
   o.axis_cone.max_off_support = std::acos(std::min(1.0, 1 / ctx.process.number("ht_threshold")));  // HT <= 1: along q' -> q only
+  o.axis_candidates = static_cast<int>(ctx.params.integer("axis_candidates"));
   return o;
+}
+
+path::HeadCone head_from(const StageContext& ctx) {
+  path::HeadCone h;
+  h.tip_radius = ctx.params.number("head_tip_radius_mm");
+  h.half_angle = ctx.params.number("head_half_angle_deg") * M_PI / 180;
+  h.length = ctx.params.number("head_length_mm");
+  h.tolerance = ctx.params.number("head_tolerance_mm");
+  h.resolution = ctx.params.number("head_resolution_mm");
+  return h;
 }
 
 // Where the nozzle is taken to come from for a patch: a point circling the patch's centroid
@@ -61,6 +85,46 @@ Eigen::Vector3d approach_point(const TriangleMesh& mesh, int order) {
   const double radius = 1e3 + (mesh.V.rowwise() - c.transpose()).rowwise().norm().maxCoeff();
   const double angle = 2.399963229728653 * order;
   return c + radius * Eigen::Vector3d(std::cos(angle), std::sin(angle), 0);
+}
+
+// The path report's clearance figures and the report's `collision` key (DESIGN.md: checked,
+// repaired, unresolved), the unresolved points named (at most 100, in print order).
+void clearance_report(const std::vector<path::PatchStatistics>& st, bool enabled, nlohmann::json& j) {
+  path::ClearanceFigures t;
+  for (const auto& s : st) {
+    t.checked += s.clearance.checked, t.changed += s.clearance.changed, t.queries += s.clearance.queries;
+    t.max_change = std::max(t.max_change, s.clearance.max_change);
+    t.unresolved.insert(t.unresolved.end(), s.clearance.unresolved.begin(), s.clearance.unresolved.end());
+  }
+  nlohmann::json named = nlohmann::json::array();
+  for (std::size_t k = 0; k < std::min<std::size_t>(100, t.unresolved.size()); ++k) {
+    const path::UnresolvedAxis& u = t.unresolved[k];
+    named.push_back({{"layer", u.order},
+                     {"patch", u.patch},
+                     {"pass", u.pass},
+                     {"pass_count", u.pass_count},
+                     {"stroke", u.stroke},
+                     {"point", u.point},
+                     {"position_mm", {u.position.x(), u.position.y(), u.position.z()}},
+                     {"hits", u.hit == path::HeadHit::plate ? "plate" : "material"}});
+  }
+  j["path"]["clearance"] = {{"enabled", enabled},
+                            {"points_checked", t.checked},
+                            {"axes_changed", t.changed},
+                            {"max_axis_change_deg", t.max_change * 180 / M_PI},
+                            {"unresolved", t.unresolved.size()},
+                            {"unresolved_points", named},
+                            {"queries", t.queries}};
+  j["collision"] = {{"checked", t.checked}, {"repaired", t.changed}, {"unresolved", t.unresolved.size()}};
+  if (!t.unresolved.empty()) {
+    const path::UnresolvedAxis& u = t.unresolved.front();
+    log_line("warning: " + std::to_string(t.unresolved.size()) + " of " + std::to_string(t.checked) +
+             " points have no supported nozzle axis keeping the head clear; the first: layer " + std::to_string(u.order) +
+             ", patch " + std::to_string(u.patch) + ", pass " + std::to_string(u.pass) + "/" + std::to_string(u.pass_count) +
+             ", stroke " + std::to_string(u.stroke) + ", point " + std::to_string(u.point) + " at (" +
+             std::to_string(u.position.x()) + ", " + std::to_string(u.position.y()) + ", " + std::to_string(u.position.z()) +
+             "), hitting " + (u.hit == path::HeadHit::plate ? "the plate" : "printed material"));
+  }
 }
 
 nlohmann::json report(const std::vector<path::PatchStatistics>& st, const path::Toolpath& tp) {
@@ -103,6 +167,19 @@ void run(const StageContext& ctx) {
   std::iota(by_order.begin(), by_order.end(), std::size_t{0});
   std::stable_sort(by_order.begin(), by_order.end(), [&](std::size_t a, std::size_t b) { return layers.order[a] < layers.order[b]; });
   const int first_order = n ? layers.order[by_order.front()] : 0;
+  // The printed surfaces for head clearance: one exact hierarchy per layer patch, in print
+  // order. A patch's head must clear every patch of an earlier level, and the other patches of
+  // its own level too, since post chooses their order (nearest first).
+  const bool clearance = ctx.params.boolean("head_clearance");
+  const path::HeadCone head = head_from(ctx);
+  std::vector<std::optional<part::TriangleHierarchy>> printed(n);
+  if (clearance)
+    parallel_each(
+        n,
+        [&](std::size_t k) {
+          if (layers.meshes[by_order[k]].F.rows() > 0) printed[k].emplace(layers.meshes[by_order[k]], 0);
+        },
+        [&](std::size_t k) { return ctx.inputs.at(0).string() + ": layer patch " + std::to_string(by_order[k]); });
   std::vector<std::vector<path::Pass>> planned(n);
   std::vector<path::PatchStatistics> stats(n);
   Progress progress("path", static_cast<long>(n));
@@ -110,8 +187,16 @@ void run(const StageContext& ctx) {
       n,
       [&](std::size_t k) {
         const std::size_t i = by_order[k];
+        std::optional<path::HeadClearance> head_clearance;
+        if (clearance) {
+          std::vector<const part::TriangleHierarchy*> before;
+          for (std::size_t m = 0; m < n && layers.order[by_order[m]] <= layers.order[i]; ++m)
+            if (m != k && printed[m]) before.push_back(&*printed[m]);
+          head_clearance.emplace(std::move(before), head);
+        }
         path::LayerPatchView view{layers.order[i], layers.delta[i], static_cast<int>(i), &layers.meshes[i],
-                                  &layers.on_boundary[i], &layers.support[i], layers.order[i] == first_order};
+                                  &layers.on_boundary[i], &layers.support[i], layers.order[i] == first_order,
+                                  head_clearance ? &*head_clearance : nullptr};
         if (layers.meshes[i].F.rows() > 0)
           planned[k] = path::plan_patch(view, approach_point(layers.meshes[i], layers.order[i]), o, &stats[k]);
         progress.step();
@@ -120,7 +205,8 @@ void run(const StageContext& ctx) {
   path::Toolpath tp;
   for (auto& passes : planned)
     for (auto& p : passes) tp.passes.push_back(std::move(p));
-  const nlohmann::json j = report(stats, tp);
+  nlohmann::json j = report(stats, tp);
+  clearance_report(stats, clearance, j);
   log_line(std::to_string(tp.passes.size()) + " passes, " + std::to_string(j["path"]["strokes"].get<std::size_t>()) +
            " strokes, " + std::to_string(j["path"]["points"].get<std::size_t>()) + " points, " +
            std::to_string(static_cast<long>(j["path"]["length_mm"].get<double>())) + " mm");

@@ -90,7 +90,6 @@ void steer_axes(Stroke& s, const std::vector<Vec3>& raw_axes, const Pass& pass, 
       s.axes[i] = *a;
       ++st.steered_axes;
     }
-    st.max_tilt = std::max(st.max_tilt, angle_between(s.axes[i], Vec3::UnitZ()));
   }
 }
 
@@ -128,6 +127,8 @@ std::vector<Pass> plan_patch(const LayerPatchView& patch, const Vec3& start, con
     planned.push_back(plan_points(s, patch, o, st));
     for (const PointPlan& p : planned.back()) n = std::max(n, p.passes);
   }
+  const std::vector<Vec3> pattern =
+      patch.clearance ? cap_directions(o.axis_cone.max_off_support, o.axis_candidates) : std::vector<Vec3>{};
   std::vector<Pass> passes;
   for (int j = 1; j <= n; ++j) {
     Pass pass;
@@ -143,6 +144,10 @@ std::vector<Pass> plan_patch(const LayerPatchView& patch, const Vec3& start, con
       const std::vector<Vec3> raw_axes = s.axes;  // q' -> q per point
       s.axes = smoothed_axes(s.axes, o.smoothing_half_window);
       steer_axes(s, raw_axes, pass, si, o.axis_cone, st);
+      if (patch.clearance)
+        clear_stroke_axes(s, raw_axes, o.smoothing_half_window, pattern, o.axis_cone, *patch.clearance, pass, si,
+                          st.clearance);
+      for (const Vec3& a : s.axes) st.max_tilt = std::max(st.max_tilt, angle_between(a, Vec3::UnitZ()));
       st.max_turn_smoothed = std::max(st.max_turn_smoothed, max_turn_angle(s.axes));
       assign_extrusion(s, o.step_over, o.filament_diameter);
       st.points += s.size();

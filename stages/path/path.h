@@ -6,6 +6,8 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "clear_axes.h"
+#include "head_clearance.h"
 #include "mesh.h"
 #include "orientation.h"
 #include "ring_order.h"
@@ -21,6 +23,7 @@ struct PathOptions {
   double filament_diameter = 1.75;  // 2 r_m (Eq. 12)
   int smoothing_half_window = 2;    // Fig. 15: two before, two after
   AxisCone axis_cone;               // the axes the machine reaches and the HT cone about q' -> q
+  int axis_candidates = 150;        // supported axes tried per point whose head is not clear (besides q' -> q)
   RingOrderOptions order;
   HeatGeodesicsOptions geodesics;
 };
@@ -34,6 +37,9 @@ struct LayerPatchView {
   const std::vector<bool>* on_boundary = nullptr;
   const Points3* support = nullptr;  // per vertex: the supporting point q'
   bool on_base = false;  // the first layer, printed on the bed: the axis is +Z
+  // What was printed before the patch, for axes chosen for head clearance; none: the paper's
+  // axes unchecked.
+  const HeadClearance* clearance = nullptr;
 };
 
 struct PatchStatistics {
@@ -41,14 +47,16 @@ struct PatchStatistics {
   std::size_t thickness_in_bounds = 0;  // points whose pass thickness lies in [τ_l, τ_u]
   std::size_t degenerate_axes = 0;      // q' = q: no direction; +Z used
   std::size_t steered_axes = 0;         // tilted beyond axis_cone.max_tilt, steered back onto it
-  double max_tilt = 0;                  // radians from +Z, of the axes as planned (after steering)
+  double max_tilt = 0;                  // radians from +Z, of the axes as planned (after steering and clearance)
   double max_turn_raw = 0, max_turn_smoothed = 0;  // radians between consecutive axes
   double length = 0;
+  ClearanceFigures clearance;           // empty where the patch had no HeadClearance
 };
 
 // The passes of one patch, in print order (lower sub-layers first, the layer itself last).
 // `start` is where the nozzle comes from; the result's last point is where it ends.
-// Every axis is within options.axis_cone.max_tilt of +Z (steered_axis).
+// Every axis is within options.axis_cone.max_tilt of +Z (steered_axis). With a clearance, the
+// axes are chosen for head clearance (clear_stroke_axes) after steering.
 // @throw InputError naming the layer, patch, pass, stroke, point and angles where an axis
 // cannot be brought within the tilt limit and the HT cone about q' -> q at once (the machine
 // could not print the point; post would find out only after the whole plan is made).

@@ -141,8 +141,8 @@ class Planner {
     Vec3 tip, axis;
   };
 
-  static slice::PrintedPartOptions grid_options(const TravelOptions& o) {
-    slice::PrintedPartOptions g;
+  static part::PrintedPartOptions grid_options(const TravelOptions& o) {
+    part::PrintedPartOptions g;
     g.voxel_size = o.voxel_mm;
     g.band = o.clearance_mm + 2 * o.voxel_mm;
     g.use_grid = o.use_grid;
@@ -231,7 +231,7 @@ class Planner {
 
   // The unsigned distance to printed material; infinity while nothing is printed.
   double distance(const Vec3& p) const {
-    const slice::Thickness t = grid_.exact_distance(p);
+    const part::Thickness t = grid_.exact_distance(p);
     // Unsigned: the printed region is filled by layers less than two clearances apart, so
     // a segment through it comes within the clearance of one of them; the side of a far
     // open surface says nothing about being inside.
@@ -369,7 +369,7 @@ class Planner {
 
   const TravelOptions& o_;
   const std::vector<TriangleMesh>& meshes_;
-  slice::PrintedPart grid_;
+  part::PrintedPart grid_;
   FreeSpace space_;
   Eigen::AlignedBox3d printed_box_;  // of the layer patches printed so far (the base plate left out)
   LayerMark layer_;                  // of the pass being printed

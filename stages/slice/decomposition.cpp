@@ -22,6 +22,9 @@
 #include "parallel_each.h"
 
 namespace isolayer::slice {
+using part::PrintedPart;
+using part::Thickness;
+
 namespace {
 
 // Unit face normals turned to the growth side.

@@ -24,7 +24,7 @@ struct DecompositionOptions {
   // Largest share of a layer patch's area that may be cut away (under printed material, or
   // thinner than τ_l where Eq. 11 cannot rectify the level); more is an error.
   double max_trimmed_share = 0.05;
-  PrintedPartOptions grid;
+  part::PrintedPartOptions grid;
   // Planar mode (the baseline of Fig. 27): the field is the height and every interval is
   // this, with no Eq. 10 or Eq. 11. 0: curved mode.
   double fixed_interval = 0;

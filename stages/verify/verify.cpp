@@ -267,7 +267,7 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
   }
 
   // Per bead sample: outside the part, and each edge's support.
-  slice::SurfaceTrees trees;
+  part::SurfaceTrees trees;
   trees.add(part, 0);
   const double width = o.sampling.bead_width;
   std::vector<unsigned char> outside(plan.beads.size(), 0), unsupported(2 * plan.beads.size(), 0);

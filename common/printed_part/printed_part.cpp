@@ -65,7 +65,7 @@
 #include <string>
 #include <vector>
 
-namespace isolayer::slice {
+namespace isolayer::part {
 
 namespace {
 
@@ -453,4 +453,4 @@ std::size_t PrintedPart::active_voxels() const {
   return std::size_t(impl_->dist->tree().activeVoxelCount());
 }
 
-}  // namespace isolayer::slice
+}  // namespace isolayer::part

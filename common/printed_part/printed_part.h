@@ -8,7 +8,7 @@
 
 #include "mesh.h"
 
-namespace isolayer::slice {
+namespace isolayer::part {
 
 struct PrintedPartOptions {
   double voxel_size = 0.15;  // mm; the default ties it to τ_l (half of it)
@@ -52,4 +52,4 @@ class PrintedPart {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace isolayer::slice
+}  // namespace isolayer::part

@@ -6,7 +6,7 @@
 
 #include "closest_point.h"
 
-namespace isolayer::slice {
+namespace isolayer::part {
 
 namespace {
 constexpr std::int32_t kLeafSize = 4;
@@ -101,6 +101,28 @@ void TriangleHierarchy::improve(const Eigen::Vector3d& p, NearestTriangle& best)
   }
 }
 
+bool TriangleHierarchy::any_within(const Eigen::Vector3d& p, double radius) const {
+  if (!(radius > 0)) return false;
+  const double r2 = radius * radius;
+  std::array<std::int32_t, 128> stack;
+  int top = 0;
+  stack[std::size_t(top++)] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[std::size_t(stack[std::size_t(--top)])];
+    if (!(node.box.squaredExteriorDistance(p) < r2)) continue;
+    if (node.count > 0) {
+      for (std::int32_t i = node.first; i < node.first + node.count; ++i) {
+        const auto& t = corners_[std::size_t(i)];
+        if ((p - closest_on_triangle(p, t[0], t[1], t[2])).squaredNorm() < r2) return true;
+      }
+      continue;
+    }
+    stack[std::size_t(top++)] = node.right;  // depth < 64, as in improve()
+    stack[std::size_t(top++)] = node.first;
+  }
+  return false;
+}
+
 void SurfaceTrees::add(const TriangleMesh& surface, std::int64_t first_index) {
   if (surface.F.rows() > 0) trees_.emplace_back(surface, first_index);
 }
@@ -119,4 +141,4 @@ NearestTriangle SurfaceTrees::nearest(const Eigen::Vector3d& p) const {
   return best;
 }
 
-}  // namespace isolayer::slice
+}  // namespace isolayer::part

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace isolayer::slice {
+namespace isolayer::part {
 
 // Closest point to p on the segment [a, b].
 inline Eigen::Vector3d closest_on_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -61,4 +61,4 @@ inline Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
-}  // namespace isolayer::slice
+}  // namespace isolayer::part

@@ -17,7 +17,7 @@
 
 #include "mesh.h"
 
-namespace isolayer::slice {
+namespace isolayer::part {
 
 struct NearestTriangle {
   double squared_distance = 0;
@@ -36,6 +36,11 @@ class TriangleHierarchy {
   // Replaces `best` by a nearer triangle of this surface (at equal distance, by one of smaller
   // index), searching only where something nearer than `best` can be.
   void improve(const Eigen::Vector3d& p, NearestTriangle& best) const;
+  // Whether some triangle of this surface lies strictly closer than `radius` to p: a bounded
+  // query (boxes beyond the radius are never opened, the search stops at the first triangle
+  // found), for clearance tests that need a yes or no rather than the nearest triangle.
+  // @param radius mm; nothing is within a radius <= 0
+  bool any_within(const Eigen::Vector3d& p, double radius) const;
 
  private:
   struct Node {
@@ -62,4 +67,4 @@ class SurfaceTrees {
   std::vector<TriangleHierarchy> trees_;
 };
 
-}  // namespace isolayer::slice
+}  // namespace isolayer::part

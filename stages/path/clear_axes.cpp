@@ -1,0 +1,101 @@
+#include "clear_axes.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+
+namespace isolayer::path {
+
+using Vec3 = Eigen::Vector3d;
+
+std::vector<Vec3> cap_directions(double half_angle, int count) {
+  // Equal areas: the k-th direction at 1 - cos θ = (k / count)(1 - cos half_angle), turned
+  // by the golden angle from the one before (Vogel's spiral on the cap).
+  std::vector<Vec3> out{Vec3::UnitZ()};
+  const double golden = std::numbers::pi * (3 - std::sqrt(5.0));
+  const double h = 1 - std::cos(half_angle);
+  for (int k = 1; k <= count; ++k) {
+    const double c = 1 - h * k / count, s = std::sqrt(std::max(0.0, 1 - c * c));
+    out.emplace_back(s * std::cos(golden * k), s * std::sin(golden * k), c);
+  }
+  return out;
+}
+
+std::optional<Vec3> nearest_clear_axis(const Vec3& tip, const Vec3& support, const Vec3& preferred,
+                                       const std::vector<Vec3>& pattern, const AxisCone& cone,
+                                       const HeadClearance& clearance) {
+  const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), support);
+  std::vector<std::pair<double, Vec3>> candidates;
+  candidates.reserve(pattern.size());
+  for (const Vec3& d : pattern) {
+    const Vec3 c = (turn * d).normalized();
+    if (angle_between(c, Vec3::UnitZ()) <= cone.max_tilt) candidates.emplace_back(angle_between(c, preferred), c);
+  }
+  // Nearest first; ties (symmetric patterns) by the pattern's order, which sort keeps stable.
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  for (const auto& [angle, c] : candidates)
+    if (clearance.check(tip, c) == HeadHit::none) return c;
+  return std::nullopt;
+}
+
+namespace {
+// The unit vector a fraction f of the way from a to b along their great circle.
+Vec3 towards(const Vec3& a, const Vec3& b, double f) {
+  return (Eigen::Quaterniond::Identity().slerp(f, Eigen::Quaterniond::FromTwoVectors(a, b)) * a).normalized();
+}
+}  // namespace
+
+void clear_stroke_axes(Stroke& s, const std::vector<Vec3>& support, int half_window, const std::vector<Vec3>& pattern,
+                       const AxisCone& cone, const HeadClearance& clearance, const Pass& pass,
+                       std::size_t stroke_index, ClearanceFigures& fig) {
+  const std::size_t n = s.size();
+  const std::size_t queries_before = clearance.queries();
+  const std::vector<Vec3> paper = s.axes;
+  fig.checked += n;
+  std::vector<HeadHit> hit(n);
+  bool any = false;
+  for (std::size_t i = 0; i < n; ++i) any |= (hit[i] = clearance.check(s.positions[i], paper[i])) != HeadHit::none;
+  if (any) {
+    // Where the paper's axis hits, the nearest supported clear axis (the target); elsewhere
+    // the paper's axis is the target, clear as checked.
+    std::vector<Vec3> target = paper, raw = support;
+    std::vector<bool> resolved(n, true);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (hit[i] == HeadHit::none) continue;
+      const std::optional<Vec3> c = nearest_clear_axis(s.positions[i], support[i], paper[i], pattern, cone, clearance);
+      if (!c) {
+        resolved[i] = false;
+        fig.unresolved.push_back(
+            {pass.order, pass.patch, pass.pass, pass.pass_count, stroke_index, i, s.positions[i], hit[i]});
+        continue;
+      }
+      target[i] = raw[i] = *c;
+    }
+    // Fig. 15 again over the changed raw axes, then checked again: where the smoothed axis is
+    // not clear (or beyond the tilt limit), halfway back to the target, then the target.
+    const std::vector<Vec3> smoothed = smoothed_axes(raw, half_window);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!resolved[i]) continue;  // keeps the paper's axis, reported
+      Vec3 a = smoothed[i];
+      if (a == paper[i]) continue;  // its window held no change: as checked
+      for (const double f : {0.5, 1.0}) {
+        if (angle_between(a, Vec3::UnitZ()) <= cone.max_tilt && clearance.check(s.positions[i], a) == HeadHit::none)
+          break;
+        a = f < 1 ? towards(smoothed[i], target[i], f) : target[i];
+      }
+      s.axes[i] = a;
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double change = angle_between(s.axes[i], paper[i]);
+    if (change > 0) ++fig.changed;
+    fig.max_change = std::max(fig.max_change, change);
+  }
+  fig.queries += clearance.queries() - queries_before;
+}
+
+}  // namespace isolayer::path

@@ -1,0 +1,59 @@
+#pragma once
+// Nozzle axes chosen for head clearance along a stroke (issue 15, "Avoiding"): the paper's
+// axis (q' -> q, Fig. 14, smoothed, Fig. 15) where the head is clear of what was printed
+// before; elsewhere the axis nearest to it among those that keep the point supported, i.e.
+// inside the cone about q' -> q that Eq. 1's HT threshold allows (a bead deposited at φ from
+// q' -> q overhangs as HT = 1 / cos φ would) and within the machine's tilt limit, for which
+// the head is clear. The changed axes are then smoothed again (Fig. 15) and checked again,
+// since smoothing can undo clearance: an axis the smoothing makes collide is moved back
+// towards the clear one it came from.
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "head_clearance.h"
+#include "orientation.h"
+#include "toolpath.h"
+
+namespace isolayer::path {
+
+// The candidate axes of one point, as directions about +Z: a spiral of `count` directions
+// spread evenly over the spherical cap of half-angle `half_angle` (rad), after +Z itself;
+// turned onto q' -> q per point. Deterministic.
+std::vector<Eigen::Vector3d> cap_directions(double half_angle, int count);
+
+// The clear axis nearest to `preferred` among `pattern` turned onto `support` (unit q' -> q),
+// keeping those within cone.max_tilt of +Z; nullopt where none is clear.
+// @param tip the nozzle tip, mm
+std::optional<Eigen::Vector3d> nearest_clear_axis(const Eigen::Vector3d& tip, const Eigen::Vector3d& support,
+                                                  const Eigen::Vector3d& preferred, const std::vector<Eigen::Vector3d>& pattern,
+                                                  const AxisCone& cone, const HeadClearance& clearance);
+
+// A point where no supported axis keeps the head clear.
+struct UnresolvedAxis {
+  int order = 0, patch = 0, pass = 1, pass_count = 1;  // as in Pass
+  std::size_t stroke = 0, point = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  HeadHit hit = HeadHit::material;  // what the paper's axis hits
+};
+
+struct ClearanceFigures {
+  std::size_t checked = 0;     // points whose axis was checked
+  std::size_t changed = 0;     // points whose axis differs from the paper's
+  double max_change = 0;       // rad, largest angle between an axis and the paper's
+  std::size_t queries = 0;     // bounded triangle queries
+  std::vector<UnresolvedAxis> unresolved;
+};
+
+// Replaces the axes of `stroke` (the paper's: smoothed and steered) by clear ones where they
+// are not, as above.
+// @param support   per point the unit direction q' -> q (the axes before smoothing)
+// @param half_window the smoothing of Fig. 15 (points either side)
+// @param pass, stroke_index where the stroke is, for the unresolved records
+// @note the tips (stroke.positions) are not moved; an unresolved point keeps the paper's axis.
+void clear_stroke_axes(Stroke& stroke, const std::vector<Eigen::Vector3d>& support, int half_window,
+                       const std::vector<Eigen::Vector3d>& pattern, const AxisCone& cone, const HeadClearance& clearance,
+                       const Pass& pass, std::size_t stroke_index, ClearanceFigures& figures);
+
+}  // namespace isolayer::path
