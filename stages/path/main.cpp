@@ -46,7 +46,7 @@ std::vector<ParamSpec> path_params() {
                    "the cone's tip radius is shrunk by this: closer contact is not a collision (verify.collision_tolerance_mm)"),
       number_param("head_resolution_mm", 0.1, 0.0, 10.0, "mm",
                    "a collision shallower than this may be reported where there is none; none deeper is missed", true),
-      integer_param("axis_candidates", 150, 1, 100000, "supported axes tried per point whose head is not clear"),
+      integer_param("axis_candidates", 60, 1, 100000, "supported axes tried per point whose head is not clear"),
   };
 }
 

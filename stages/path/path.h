@@ -23,7 +23,7 @@ struct PathOptions {
   double filament_diameter = 1.75;  // 2 r_m (Eq. 12)
   int smoothing_half_window = 2;    // Fig. 15: two before, two after
   AxisCone axis_cone;               // the axes the machine reaches and the HT cone about q' -> q
-  int axis_candidates = 150;        // supported axes tried per point whose head is not clear (besides q' -> q)
+  int axis_candidates = 60;         // supported axes tried per point whose head is not clear (besides q' -> q)
   RingOrderOptions order;
   HeatGeodesicsOptions geodesics;
 };
