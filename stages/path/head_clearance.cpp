@@ -29,7 +29,7 @@ struct Piece {
 constexpr double kSlab = 1.0;
 // A pose whose pieces keep touching material up to this many is a hit without going on (a
 // surface grazing the cone over a large area); it is never taken as clear.
-constexpr int kMaxPieces = 256;
+constexpr int kMaxPieces = 1024;
 
 }  // namespace
 
