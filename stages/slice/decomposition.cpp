@@ -20,15 +20,17 @@
 #include "log.h"
 #include "mesh_geometry.h"
 #include "parallel_each.h"
+#include "volume_layers.h"
 
 namespace isolayer::slice {
 namespace {
 
-// Unit face normals turned to the growth side.
-Points3 growth_normals(const TriangleMesh& mesh, const Eigen::Vector3d& growth) {
-  Points3 n = face_normals(mesh);
+// Unit face normals turned to the growth side (as they are, for a patch oriented already).
+Points3 growth_normals(const LayerPatch& p) {
+  Points3 n = face_normals(p.mesh);
+  if (p.oriented) return n;
   for (Eigen::Index f = 0; f < n.rows(); ++f)
-    if (n.row(f).dot(growth) < 0) n.row(f) = -n.row(f);
+    if (n.row(f).dot(p.growth) < 0) n.row(f) = -n.row(f);
   return n;
 }
 
@@ -262,14 +264,15 @@ class SpeculativeBuilds {
   std::vector<std::unique_ptr<Guess>> guesses_;
 };
 
-// Where the decomposition ends: every vertex of the part above the last level (δ* > δ) must
-// lie within `tolerance` of what is printed, else part of the part would be left out.
+// Where the decomposition ends: every vertex of the part above the last level (its field
+// value `level(v)` > δ) must lie within `tolerance` of what is printed, else part of the part
+// would be left out.
 // @throw InputError naming the level, the farthest such vertex and its distance.
-void check_nothing_left(const field::FieldResult& field, const PrintedPart& printed, double delta, double tolerance,
-                        const std::string& why) {
+void check_nothing_left(const field::FieldResult& field, const Eigen::VectorXd& level, const PrintedPart& printed,
+                        double delta, double tolerance, const std::string& why) {
   std::vector<Eigen::Index> above;
   for (Eigen::Index v = 0; v < field.mesh.V.rows(); ++v)
-    if (field.delta(v) > delta) above.push_back(v);
+    if (level(v) > delta) above.push_back(v);
   std::vector<double> distance(above.size());
   tbb::parallel_for(std::size_t{0}, above.size(), [&](std::size_t i) {
     distance[i] = std::abs(printed.exact_distance(field.mesh.V.row(above[i]).transpose()).distance);
@@ -294,15 +297,56 @@ void add_base(PrintedPart& printed, const field::FieldResult& field) {
   printed.add_surface(base, Points3(Eigen::RowVector3d::UnitZ().replicate(base.F.rows(), 1)));
 }
 
+// Faces under printed material (Fig. 11) are cut away. Deeper than τ_l, that is a layer
+// dipping into the part printed already, and at most max_trimmed_share of a patch's area
+// may go; within τ_l the layer coincides with printed material to printing accuracy (a
+// flat top's layers lying on the top face), as does a patch thinner than τ_l everywhere,
+// which prints nothing of its own. Where Eq. 11 gave up (`gave_up`: the thin side of the
+// bracket is kept), faces thinner than τ_l are cut away too. What is cut away thin is left to
+// the next level, measured against what is printed without it. Empty patches are dropped.
+// @throw InputError naming the level and patch where more than max_trimmed_share would go
+void cut_away(std::vector<LayerPatch>& patches, LevelRecord& record, double level_delta, bool gave_up, Decomposition& d,
+              const DecompositionOptions& o) {
+  if (record.min_thickness < o.tau_min) {
+    for (std::size_t i = 0; i < patches.size(); ++i) {
+      LayerPatch& p = patches[i];
+      if (p.thickness.size() == 0) continue;
+      const double deepest = p.thickness.minCoeff(), thickest = p.thickness.maxCoeff();
+      if (thickest < o.tau_min) {
+        ++d.thin_patches_left, d.thin_faces_left += static_cast<std::size_t>(p.mesh.F.rows());
+        p.mesh.F.resize(0, 3);
+        continue;
+      }
+      if (deepest >= (gave_up ? o.tau_min : 0.0)) continue;
+      const Eigen::Index faces = p.mesh.F.rows();
+      if (const double share = trim_thinner_than(p, -o.tau_min); share > o.max_trimmed_share)
+        throw InputError("level δ = " + std::to_string(level_delta) + " (layer " + std::to_string(d.levels.size()) +
+                         "), patch " + std::to_string(i) + ": " + std::to_string(100 * share) +
+                         " % of its area lies deeper than τ_l under printed material (down to " + std::to_string(-deepest) +
+                         " mm) after " + std::to_string(record.rectifications) +
+                         " Eq. 11 rebuilds, more than slice.max_trimmed_share = " + std::to_string(o.max_trimmed_share));
+      trim_thinner_than(p, 0.0);
+      if (p.mesh.F.rows() < faces) ++d.trimmed_patches, d.trimmed_faces += static_cast<std::size_t>(faces - p.mesh.F.rows());
+      if (!gave_up) continue;
+      const Eigen::Index before = p.mesh.F.rows();
+      trim_thinner_than(p, o.tau_min);
+      d.thin_faces_left += static_cast<std::size_t>(before - p.mesh.F.rows());
+    }
+    std::erase_if(patches, [](const LayerPatch& p) { return p.mesh.F.rows() == 0; });
+    record.min_thickness = min_thickness(patches);
+  }
+}
+
 // Appends a final level: sub-layer passes and HT, the layers join the printed part.
-void accept(Decomposition& d, PrintedPart& printed, LevelRecord record, Build& b, double layer_thickness, double tau_max) {
-  finish(b.patches, static_cast<int>(d.levels.size()), tau_max, layer_thickness);
-  for (auto& p : b.patches) {
+void accept(Decomposition& d, PrintedPart& printed, LevelRecord record, std::vector<LayerPatch>& patches,
+            double layer_thickness, double tau_max) {
+  finish(patches, static_cast<int>(d.levels.size()), tau_max, layer_thickness);
+  for (auto& p : patches) {
     if (p.thickness.size() && p.thickness.minCoeff() < 0) ++d.intersections;
-    printed.add_surface(p.mesh, growth_normals(p.mesh, p.growth));
+    printed.add_surface(p.mesh, growth_normals(p));
   }
   d.levels.push_back(record);
-  for (auto& p : b.patches) d.patches.push_back(std::move(p));
+  for (auto& p : patches) d.patches.push_back(std::move(p));
 }
 
 // The planar baseline (Fig. 27): every interval fixed, no Eq. 10 or 11, so every level can
@@ -334,16 +378,109 @@ Decomposition decompose_planar(const field::FieldResult& field, const harmonic::
     record.intersected = record.min_thickness < 0;
     record.delta = b.level.delta;
     record.interval = o.fixed_interval;
-    accept(d, printed, record, b, o.fixed_interval, o.tau_max);
+    accept(d, printed, record, b.patches, o.fixed_interval, o.tau_max);
   }
   return d;
 }
 
+
+// The layer patches of the volume field's level δ: the level set clipped to the part, split
+// into its connected patches, each remeshed to the layer edge (patches in parallel).
+std::vector<LayerPatch> volume_level(const LevelCubes& cubes, double delta, const DecompositionOptions& o) {
+  const std::vector<TriangleMesh> pieces = connected_patches(clipped_level_set(cubes, delta));
+  std::vector<LayerPatch> out(pieces.size());
+  parallel_each(
+      out.size(),
+      [&](std::size_t i) {
+        LayerPatch& p = out[i];
+        p.delta = delta;
+        p.mesh = remeshed_patch(pieces[i], o.fill.target_edge);
+        p.on_boundary = boundary_vertices(p.mesh);
+        p.oriented = true;
+        // d_p: the area-weighted mean normal (up the field), for readers that want one direction.
+        const Points3 n = face_normals(p.mesh);
+        const Eigen::VectorXd a = face_areas(p.mesh);
+        const Eigen::Vector3d g = (n.transpose() * a);
+        if (g.norm() > 0) p.growth = g.normalized();
+      },
+      [&](std::size_t i) { return "volume level δ = " + std::to_string(delta) + ", patch " + std::to_string(i); });
+  std::erase_if(out, [](const LayerPatch& p) { return p.mesh.F.rows() == 0; });
+  return out;
+}
+
+// Section 2.3's decomposition on the volume field's levels. |∇u| = 1 makes Eq. 10 exact:
+// levels Δ = u_top / round(u_top / τ0) apart are Δ thick; Eq. 11 still rectifies a level thinner
+// than τ_l somewhere (where fronts meet, or near the part's surface, where the first-order
+// field is least accurate), and what it cannot rectify is cut away as on surface layers.
+Decomposition decompose_volume(const field::FieldResult& field, const harmonic::SolidClipper& solid,
+                               const DecompositionOptions& o) {
+  Decomposition d;
+  d.method = LayerMethod::Volume;
+  const VolumeField vf = solve_volume_field(field.mesh, field.base.z, o.volume);
+  const LevelCubes cubes(vf);
+  // The field at the part's vertices (half of their grid corners lie outside, in the band).
+  Eigen::VectorXd at_vertex(field.mesh.V.rows());
+  tbb::parallel_for(Eigen::Index{0}, at_vertex.size(),
+                    [&](Eigen::Index v) { at_vertex(v) = vf.sample(field.mesh.V.row(v).transpose()); });
+  double top = cubes.max_inside();
+  for (Eigen::Index v = 0; v < at_vertex.size(); ++v)
+    if (std::isfinite(at_vertex(v))) top = std::max(top, at_vertex(v));
+  d.volume = {vf.h, top, vf.inside_nodes, vf.seed_nodes, vf.unreached_nodes};
+  // The last level lies a hair below the top, so that a flat top's level set is not cut
+  // away with the part's surface.
+  const double last = top - 0.05 * vf.h;
+  const double step = top / std::max(1.0, std::round(top / o.choice.target_thickness));
+  PrintedPart printed(o.grid);
+  add_base(printed, field);
+  Progress progress("volume layers", static_cast<long>(top * 1000));
+  double delta = 0;
+  while (last - delta >= o.tau_min) {
+    double interval = std::min(step, last - delta);
+    LevelRecord record;
+    std::vector<LayerPatch> patches;
+    bool gave_up = false;
+    for (int attempt = 0;; ++attempt) {
+      patches = volume_level(cubes, delta + interval, o);
+      measure(patches, printed);
+      record.min_thickness = min_thickness(patches);
+      if (attempt == 0) record.intersected = record.min_thickness < 0;
+      if (record.min_thickness >= o.tau_min) break;
+      // Eq. 11: Δδ' = Δδ · τ_l / τ_min, at most four times larger per rebuild, never past the
+      // top, and never thicker than τ_u: the level is Δδ thick but where it is thin (where the
+      // first-order field bunches its levels, by a reflex edge), and a thicker level would
+      // leave the rest of the part to sub-layer passes; what stays thin is left to the next.
+      const double factor = record.min_thickness > o.tau_min / 4 ? o.tau_min / record.min_thickness : 4.0;
+      const double proposed = std::min({interval * factor, o.tau_max, last - delta});
+      if (attempt == o.max_rectifications || !(proposed > interval)) {
+        gave_up = true;
+        break;
+      }
+      interval = proposed;
+      ++record.rectifications;
+    }
+    cut_away(patches, record, delta + interval, gave_up, d, o);
+    if (patches.empty()) {  // nothing of this level is printed: the next one is a step higher
+      ++d.empty_levels;
+      delta += interval;
+      continue;
+    }
+    d.passes_outside += passes_outside(patches, solid, o.tau_max, o.outside_tolerance);
+    record.delta = delta + interval;
+    record.interval = interval;
+    delta += interval;
+    accept(d, printed, record, patches, interval, o.tau_max);
+    progress.update(static_cast<long>(delta * 1000));
+  }
+  check_nothing_left(field, at_vertex, printed, delta, o.tau_max,
+                     "no volume level above δ = " + std::to_string(delta) + " (the field's top is " + std::to_string(top) + " mm)");
+  return d;
+}
 }  // namespace
 
 Decomposition decompose(const field::FieldResult& field, const harmonic::SolidClipper& solid,
                         const DecompositionOptions& o) {
   if (o.fixed_interval > 0) return decompose_planar(field, solid, o);
+  if (o.method == LayerMethod::Volume) return decompose_volume(field, solid, o);
   const contours::FieldSurface surface(field.mesh, field.delta, field.normals);
   PrintedPart printed(o.grid);
   add_base(printed, field);
@@ -437,46 +574,12 @@ Decomposition decompose(const field::FieldResult& field, const harmonic::SolidCl
     // on the top face itself): the decomposition ends below it, provided nothing of the part
     // is left above what is printed.
     if (reached_top && !gave_up) {  // thinner than τ_l everywhere
-      check_nothing_left(field, printed, delta, o.tau_max, "level δ = " + std::to_string(b.level.delta) +
+      check_nothing_left(field, field.delta, printed, delta, o.tau_max, "level δ = " + std::to_string(b.level.delta) +
                                                              " is thinner than τ_l everywhere and Eq. 11 reaches δ_max");
       ++d.dropped_top_levels;
       break;
     }
-    // Faces under printed material (Fig. 11) are cut away. Deeper than τ_l, that is a layer
-    // dipping into the part printed already, and at most max_trimmed_share of a patch's area
-    // may go; within τ_l the layer coincides with printed material to printing accuracy (a
-    // flat top's layers lying on the top face), as does a patch thinner than τ_l everywhere,
-    // which prints nothing of its own. Where Eq. 11 gave up (the thin side of the bracket is
-    // kept), faces thinner than τ_l are cut away too. What is cut away thin is left to the
-    // next level, measured against what is printed without it.
-    if (record.min_thickness < o.tau_min) {
-      for (std::size_t i = 0; i < b.patches.size(); ++i) {
-        LayerPatch& p = b.patches[i];
-        if (p.thickness.size() == 0) continue;
-        const double deepest = p.thickness.minCoeff(), thickest = p.thickness.maxCoeff();
-        if (thickest < o.tau_min) {
-          ++d.thin_patches_left, d.thin_faces_left += static_cast<std::size_t>(p.mesh.F.rows());
-          p.mesh.F.resize(0, 3);
-          continue;
-        }
-        if (deepest >= (gave_up ? o.tau_min : 0.0)) continue;
-        const Eigen::Index faces = p.mesh.F.rows();
-        if (const double share = trim_thinner_than(p, -o.tau_min); share > o.max_trimmed_share)
-          throw InputError("level δ = " + std::to_string(b.level.delta) + " (layer " + std::to_string(d.levels.size()) +
-                           "), patch " + std::to_string(i) + ": " + std::to_string(100 * share) +
-                           " % of its area lies deeper than τ_l under printed material (down to " + std::to_string(-deepest) +
-                           " mm) after " + std::to_string(record.rectifications) +
-                           " Eq. 11 rebuilds, more than slice.max_trimmed_share = " + std::to_string(o.max_trimmed_share));
-        trim_thinner_than(p, 0.0);
-        if (p.mesh.F.rows() < faces) ++d.trimmed_patches, d.trimmed_faces += static_cast<std::size_t>(faces - p.mesh.F.rows());
-        if (!gave_up) continue;
-        const Eigen::Index before = p.mesh.F.rows();
-        trim_thinner_than(p, o.tau_min);
-        d.thin_faces_left += static_cast<std::size_t>(before - p.mesh.F.rows());
-      }
-      std::erase_if(b.patches, [](const LayerPatch& p) { return p.mesh.F.rows() == 0; });
-      record.min_thickness = min_thickness(b.patches);
-    }
+    cut_away(b.patches, record, b.level.delta, gave_up, d, o);
     if (b.patches.empty()) {  // nothing of this level is printed: the next level starts from the same δ
       delta = b.level.delta;
       step = contours::next_level(surface, delta, below, o.choice);
@@ -489,10 +592,10 @@ Decomposition decompose(const field::FieldResult& field, const harmonic::SolidCl
     below = next->below;
     delta = b.level.delta;
     step = next->step;
-    accept(d, printed, record, b, b.level.mean_thickness, o.tau_max);
+    accept(d, printed, record, b.patches, b.level.mean_thickness, o.tau_max);
     progress.update(static_cast<long>(delta * 1000));
   }
-  check_nothing_left(field, printed, delta, o.tau_max, "no level above δ = " + std::to_string(delta) + " (Eq. 10 reaches δ_max)");
+  check_nothing_left(field, field.delta, printed, delta, o.tau_max, "no level above δ = " + std::to_string(delta) + " (Eq. 10 reaches δ_max)");
   return d;
 }
 

@@ -11,10 +11,18 @@
 #include "field.h"
 #include "fill.h"
 #include "printed_part.h"
+#include "volume_field.h"
 
 namespace isolayer::slice {
 
+// What makes the layers: the paper's harmonic surfaces spanning the level loops of the
+// surface field δ* (Section 2.2), or the level sets of the geodesic distance from the base
+// inside the solid (volume_field.h, issue 16).
+enum class LayerMethod { Surface, Volume };
+
 struct DecompositionOptions {
+  LayerMethod method = LayerMethod::Surface;
+  VolumeFieldOptions volume;  // LayerMethod::Volume
   contours::LevelChoiceOptions choice;  // Eq. 10
   fill::FillOptions fill;
   double tau_min = 0.3;   // τ_l
@@ -41,6 +49,9 @@ struct LayerPatch {
   std::vector<int> passes;     // per vertex: ceil(τ / τ_u) where τ > τ_u, else 1
   Eigen::VectorXd ht;          // per boundary vertex, in mesh order: δ_H / mean thickness (Eq. 1)
   bool clipped = false;
+  // The faces' normals point to the growth side already (volume layers, whose patches can
+  // curve round by more than a right angle, so that no single d_p tells the sides apart).
+  bool oriented = false;
 };
 
 struct LevelRecord {
@@ -66,9 +77,16 @@ struct Decomposition {
   std::size_t thin_faces_left = 0, thin_patches_left = 0, empty_levels = 0;
   // Vertices thicker than τ_u whose sub-layer pass points would leave the part (Fig. 18).
   std::size_t passes_outside = 0;
+  LayerMethod method = LayerMethod::Surface;
+  // LayerMethod::Volume: the grid of the volume field (voxel in mm, nodes inside the part,
+  // seeds at the base, interior nodes not reached) and the field's top (mm).
+  struct VolumeGrid {
+    double voxel = 0, top = 0;
+    std::size_t inside_nodes = 0, seed_nodes = 0, unreached_nodes = 0;
+  } volume;
 };
 
-// @param field the part, δ* and its base (mm)
+// @param field the part, δ* and its base (mm); LayerMethod::Volume uses the part and its base only
 // @param solid the part, to clip layers that leave it
 // @throw InputError naming the level and patch where more than options.max_trimmed_share of a
 // patch would be cut away, or where the decomposition would end below part of the part.

@@ -26,6 +26,11 @@ std::vector<ParamSpec> slice_params() {
       optional_number_param("band_mm", 0.0, 100.0, "mm",
                             "thickness grid band: distances are exact up to it (default: 4 process.tau0_mm)", true),
       bool_param("planar_baseline", true, "also slice with planar layers for the HT comparison (Fig. 27)"),
+      choice_param("layers", "surface", {"surface", "volume"},
+                   "what makes the layers: the paper's harmonic surfaces on the surface field's level loops, or the "
+                   "level sets of the geodesic distance from the base inside the solid (an eikonal solve on a voxel grid)"),
+      optional_number_param("volume_voxel_mm", 0.0, 10.0, "mm",
+                            "voxel of the volume field (slice.layers = \"volume\"; default: process.tau_min_mm)", true),
       choice_param("thickness_queries", "trees", {"trees", "grid"},
                    "what answers the thickness queries: the per-surface AABB trees alone, or the OpenVDB grid with "
                    "closest-triangle indices first (trees beyond its band); both exact, the trees about 2.5 times faster"),
@@ -48,6 +53,9 @@ void run(const StageContext& ctx) {
   o.grid.voxel_size = ctx.params.optional_number("voxel_mm").value_or(2 * o.tau_min);
   o.grid.band = ctx.params.optional_number("band_mm").value_or(4 * ctx.process.number("tau0_mm"));
   o.grid.use_grid = ctx.params.choice("thickness_queries") == "grid";
+  o.method = ctx.params.choice("layers") == "volume" ? slice::LayerMethod::Volume : slice::LayerMethod::Surface;
+  o.volume.voxel = ctx.params.optional_number("volume_voxel_mm").value_or(o.tau_min);
+  if (!(o.volume.voxel > 0)) throw InputError("slice.volume_voxel_mm must be positive (or \"none\")");
   if (!(o.grid.voxel_size > 0) || !(o.grid.band > 2 * o.grid.voxel_size))
     throw InputError("slice.voxel_mm must be positive and slice.band_mm more than two voxels");
   const slice::Decomposition curved = [&] {
@@ -60,12 +68,14 @@ void run(const StageContext& ctx) {
   slice::Decomposition planar;
   if (ctx.params.boolean("planar_baseline") && !curved.levels.empty()) {
     slice::DecompositionOptions p = o;
+    p.method = slice::LayerMethod::Surface;
     p.fixed_interval = f.mesh.V.col(2).maxCoeff() / static_cast<double>(curved.levels.size() + 1);
     planar = slice::decompose(f, solid, p);
   }
   int rectified = 0;
   for (const auto& l : curved.levels) rectified += l.rectifications;
-  log_line(std::to_string(curved.levels.size()) + " layers (" + std::to_string(curved.patches.size()) + " patches), " +
+  log_line(std::string(curved.method == slice::LayerMethod::Volume ? "volume" : "surface") + " field: " +
+           std::to_string(curved.levels.size()) + " layers (" + std::to_string(curved.patches.size()) + " patches), " +
            std::to_string(rectified) + " Eq. 11 rebuilds, " + std::to_string(curved.intersections) + " intersections");
   slice::write_slice(ctx.output, curved, planar, ctx.process.number("ht_threshold"), ctx.provenance());
 }

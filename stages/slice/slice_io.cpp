@@ -49,6 +49,13 @@ nlohmann::json slice_report(const Decomposition& c, const Decomposition& p, doub
                  {"empty_levels", c.empty_levels},
                  {"passes_outside", c.passes_outside},
                  {"rectifications", rect}};
+  j["layers"]["method"] = c.method == LayerMethod::Volume ? "volume" : "surface";
+  if (c.method == LayerMethod::Volume)
+    j["volume_field"] = {{"voxel_mm", c.volume.voxel},
+                         {"top_mm", c.volume.top},
+                         {"inside_voxels", c.volume.inside_nodes},
+                         {"seed_voxels", c.volume.seed_nodes},
+                         {"unreached_voxels", c.volume.unreached_nodes}};
   j["ht"] = {{"threshold", threshold}, {"curved", ht_summary(c, threshold)}, {"planar", ht_summary(p, threshold)}};
   j["ht"]["planar"]["layer_count"] = p.levels.size();
   return j;
@@ -111,6 +118,7 @@ void write_slice(const std::filesystem::path& path, const Decomposition& curved,
   write_decomposition(w, "curved", curved, true);
   write_decomposition(w, "planar", planar, false);
   w.attribute("", "report", slice_report(curved, planar, threshold).dump());
+  w.attribute("", "layers_method", curved.method == LayerMethod::Volume ? "volume" : "surface");
   std::uint64_t nv = 0, nf = 0;
   for (const auto& p : curved.patches) {
     nv += static_cast<std::uint64_t>(p.mesh.V.rows());
@@ -133,6 +141,7 @@ SliceLayers read_slice_layers(const std::filesystem::path& path) {
   const auto f_off = r.read_ints("curved/mesh/faces/offsets").data;
   const auto order = r.read_ints("curved/patches/order").data;
   SliceLayers layers;
+  layers.method = r.string_attribute("", "layers_method").value_or("surface");
   layers.delta = r.read_doubles("curved/patches/delta").data;
   layers.meshes.resize(order.size());
   const auto support = r.read_matrix<double>("curved/mesh/support");

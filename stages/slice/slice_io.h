@@ -2,6 +2,7 @@
 // slice.h5 (schemas/slice.json): the final ordered layers with thickness, sub-layer passes,
 // rectifications and HT ratios, curved and planar.
 #include <filesystem>
+#include <string>
 
 #include "decomposition.h"
 #include "h5file.h"
@@ -19,6 +20,7 @@ struct SliceLayers {
   std::vector<double> delta;
   std::vector<Points3> support;            // per patch, per vertex: the supporting point q'
   std::vector<std::vector<bool>> on_boundary;
+  std::string method;  // what made the layers: "surface" (the paper's) or "volume"
 };
 SliceLayers read_slice_layers(const std::filesystem::path& path);
 

@@ -1,0 +1,54 @@
+#pragma once
+// The geodesic distance from the base inside the solid (issue 16): a second field beside the
+// paper's surface field δ* (Eq. 2), whose level sets are the layers. The part's interior is
+// voxelized (OpenVDB's signed distance of the mesh), and the eikonal equation |∇u| = 1 is
+// solved on the interior nodes by fast marching from the base (u = height above the base
+// plane on the lowest interior nodes), with the first-order upwind update (Sethian 1996).
+// Paths never leave the solid: an interior node is only updated from interior nodes. The
+// field is then extended a few voxels outside the part (from inside values, never back into
+// them), so that its level sets reach through the part's surface and can be clipped to it.
+//
+// Since |∇u| = 1, levels Δ apart are Δ apart everywhere (the layer thickness is the interval,
+// which Eq. 10 asks for) and every point lies right above the level below along ∇u: support
+// by construction, except where fronts from several branches meet (a crease, where ∇u jumps).
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "mesh.h"
+
+namespace isolayer::slice {
+
+struct VolumeFieldOptions {
+  double voxel = 0.3;    // mm: node spacing h; the default ties it to τ_l
+  int outside_band = 3;  // voxels: how far the field is extended outside the part
+};
+
+// Values on a regular grid of nodes, node (i, j, k) at origin + h (i, j, k).
+struct VolumeField {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  double h = 0;
+  std::int64_t nx = 0, ny = 0, nz = 0;
+  std::vector<float> u;    // per node: geodesic distance from the base (mm); +inf where not reached or not computed
+  std::vector<float> sdf;  // per node: signed distance to the part's surface (mm), negative inside
+  std::size_t inside_nodes = 0, seed_nodes = 0;
+  std::size_t unreached_nodes = 0;  // interior nodes no path inside the grid reaches (necks thinner than a voxel)
+
+  std::int64_t index(std::int64_t i, std::int64_t j, std::int64_t k) const { return i + nx * (j + ny * k); }
+  Eigen::Vector3d position(std::int64_t i, std::int64_t j, std::int64_t k) const {
+    return origin + h * Eigen::Vector3d(double(i), double(j), double(k));
+  }
+  // Trilinear interpolation of u at p over the corners where it is known (weights of the
+  // others dropped); +inf where no corner is known or p lies off the grid.
+  double sample(const Eigen::Vector3d& p) const;
+};
+
+// @param part the solid: closed, outward oriented (mm)
+// @param base_z the base plane S0 (mm); the part lies above it
+// @param options voxel size (mm) and outer band (voxels)
+// @note deterministic: the fast-marching heap orders equal values by node index
+// @throw InputError when no interior node lies within a voxel of the base (the part is
+// thinner than a voxel there: choose a smaller slice.volume_voxel_mm)
+VolumeField solve_volume_field(const TriangleMesh& part, double base_z, const VolumeFieldOptions& options);
+
+}  // namespace isolayer::slice

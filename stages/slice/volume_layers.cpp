@@ -1,0 +1,256 @@
+#include "volume_layers.h"
+
+#include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "cgal_surface.h"
+
+namespace isolayer::slice {
+namespace {
+
+// The six tetrahedra of a cube around its diagonal 0-7 (corner c at offset (c & 1, c >> 1 & 1, c >> 2 & 1)).
+constexpr std::array<std::array<int, 4>, 6> kTetrahedra{{{0, 1, 3, 7}, {0, 1, 5, 7}, {0, 2, 3, 7}, {0, 2, 6, 7}, {0, 4, 5, 7}, {0, 4, 6, 7}}};
+
+// Where a level crosses the edge from value a to value b: kept off the ends by a hair so that
+// no two crossings of a cube coincide (degenerate triangles would upset the remesher).
+double crossing_parameter(double a, double b, double level) {
+  return std::clamp((level - a) / (b - a), 1e-4, 1 - 1e-4);
+}
+
+struct PairHash {
+  std::size_t operator()(const std::pair<std::int64_t, std::int64_t>& p) const {
+    return std::hash<std::int64_t>()(p.first * 0x9E3779B97F4A7C15LL ^ p.second);
+  }
+};
+
+// Vertices made on the edges of something (grid edges, triangle edges), one per edge.
+struct EdgeVertices {
+  std::unordered_map<std::pair<std::int64_t, std::int64_t>, int, PairHash> index;
+  std::vector<Eigen::Vector3d> position;
+  std::vector<double> sdf;
+  int get(std::int64_t a, std::int64_t b, const std::function<std::pair<Eigen::Vector3d, double>()>& make) {
+    const auto key = std::minmax(a, b);
+    auto [it, added] = index.try_emplace({key.first, key.second}, int(position.size()));
+    if (added) {
+      const auto [p, s] = make();
+      position.push_back(p);
+      sdf.push_back(s);
+    }
+    return it->second;
+  }
+};
+
+// Face-connected components: per face, the index of its component (numbered in order of first face).
+std::vector<int> face_components(const TriangleMesh& mesh) {
+  const auto nf = std::size_t(mesh.F.rows());
+  std::vector<std::size_t> parent(nf);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](std::size_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::unordered_map<std::pair<std::int64_t, std::int64_t>, std::size_t, PairHash> first;
+  for (std::size_t f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const auto e = std::minmax<std::int64_t>(mesh.F(Eigen::Index(f), k), mesh.F(Eigen::Index(f), (k + 1) % 3));
+      auto [it, added] = first.try_emplace({e.first, e.second}, f);
+      if (!added) {
+        const std::size_t a = find(it->second), b = find(f);
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);  // the root is the smallest face
+      }
+    }
+  std::vector<int> component(nf, -1), number(nf, -1);
+  int count = 0;
+  for (std::size_t f = 0; f < nf; ++f) {
+    const std::size_t r = find(f);
+    if (number[r] < 0) number[r] = count++;
+    component[f] = number[r];
+  }
+  return component;
+}
+
+// The faces `keep` of a mesh with its vertices renumbered in order of first use.
+TriangleMesh submesh(const Eigen::Ref<const Vertices>& V, const std::vector<std::array<int, 3>>& faces) {
+  std::unordered_map<int, int> renumber;
+  std::vector<int> used;
+  TriangleMesh out;
+  out.F.resize(Eigen::Index(faces.size()), 3);
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      auto [it, added] = renumber.try_emplace(faces[f][std::size_t(k)], int(used.size()));
+      if (added) used.push_back(faces[f][std::size_t(k)]);
+      out.F(Eigen::Index(f), k) = it->second;
+    }
+  out.V.resize(Eigen::Index(used.size()), 3);
+  for (std::size_t v = 0; v < used.size(); ++v) out.V.row(Eigen::Index(v)) = V.row(used[v]);
+  return out;
+}
+
+}  // namespace
+
+LevelCubes::LevelCubes(const VolumeField& g) : field_(g), bucket_(g.h) {
+  const std::int64_t cx = g.nx - 1, cy = g.ny - 1, cz = g.nz - 1;
+  std::vector<std::pair<std::int64_t, std::int64_t>> spans;  // per kept cube: bucket range
+  std::vector<std::int64_t> ids;
+  std::int64_t buckets = 0;
+  for (std::int64_t k = 0; k < cz; ++k)
+    for (std::int64_t j = 0; j < cy; ++j)
+      for (std::int64_t i = 0; i < cx; ++i) {
+        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+        bool known = true;
+        for (int c = 0; c < 8 && known; ++c) {
+          const float v = g.u[std::size_t(g.index(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1)))];
+          known = std::isfinite(v);
+          lo = std::min(lo, v), hi = std::max(hi, v);
+        }
+        if (!known) continue;
+        // Extrapolated values outside the part can be negative by the base: no level is there.
+        const std::int64_t b0 = std::max<std::int64_t>(0, std::int64_t(std::floor(lo / bucket_)));
+        const std::int64_t b1 = std::max<std::int64_t>(0, std::int64_t(std::floor(hi / bucket_)));
+        spans.emplace_back(b0, b1);
+        ids.push_back(g.index(i, j, k));
+        buckets = std::max(buckets, b1 + 1);
+      }
+  offsets_.assign(std::size_t(buckets + 1), 0);
+  for (const auto& [b0, b1] : spans)
+    for (std::int64_t b = b0; b <= b1; ++b) ++offsets_[std::size_t(b + 1)];
+  std::partial_sum(offsets_.begin(), offsets_.end(), offsets_.begin());
+  cubes_.resize(std::size_t(offsets_.back()));
+  std::vector<std::int64_t> fill(offsets_.begin(), offsets_.end() - 1);
+  for (std::size_t c = 0; c < ids.size(); ++c)
+    for (std::int64_t b = spans[c].first; b <= spans[c].second; ++b) cubes_[std::size_t(fill[std::size_t(b)]++)] = ids[c];
+  for (std::size_t v = 0; v < g.u.size(); ++v)
+    if (g.sdf[v] < 0 && std::isfinite(g.u[v])) max_inside_ = std::max(max_inside_, double(g.u[v]));
+}
+
+std::vector<std::int64_t> LevelCubes::crossing(double delta) const {
+  std::vector<std::int64_t> out;
+  const std::int64_t b = std::int64_t(std::floor(delta / bucket_));
+  if (b < 0 || b + 1 >= std::int64_t(offsets_.size())) return out;
+  const VolumeField& g = field_;
+  for (std::int64_t c = offsets_[std::size_t(b)]; c < offsets_[std::size_t(b + 1)]; ++c) {
+    const std::int64_t base = cubes_[std::size_t(c)];
+    bool below = false, above = false;
+    for (int k = 0; k < 8; ++k) {
+      const float v = g.u[std::size_t(base + (k & 1) + g.nx * ((k >> 1 & 1) + g.ny * (k >> 2 & 1)))];
+      (v < delta ? below : above) = true;
+    }
+    if (below && above) out.push_back(base);
+  }
+  return out;
+}
+
+TriangleMesh clipped_level_set(const LevelCubes& cubes, double delta) {
+  const VolumeField& g = cubes.field();
+  // Marching tetrahedra: vertices on grid edges, triangles oriented up the field.
+  EdgeVertices iso;
+  std::vector<std::array<int, 3>> triangles;
+  for (const std::int64_t base : cubes.crossing(delta)) {
+    const std::int64_t i0 = base % g.nx, j0 = (base / g.nx) % g.ny, k0 = base / (g.nx * g.ny);
+    std::array<std::int64_t, 8> node;
+    for (int c = 0; c < 8; ++c) node[std::size_t(c)] = g.index(i0 + (c & 1), j0 + (c >> 1 & 1), k0 + (c >> 2 & 1));
+    auto position = [&](std::int64_t v) {
+      return g.position(v % g.nx, (v / g.nx) % g.ny, v / (g.nx * g.ny));
+    };
+    for (const auto& tet : kTetrahedra) {
+      std::vector<std::int64_t> below, above;
+      for (int c : tet) (g.u[std::size_t(node[std::size_t(c)])] < delta ? below : above).push_back(node[std::size_t(c)]);
+      if (below.empty() || above.empty()) continue;
+      auto cut = [&](std::int64_t a, std::int64_t b) {
+        return iso.get(a, b, [&] {
+          const double t = crossing_parameter(g.u[std::size_t(a)], g.u[std::size_t(b)], delta);
+          return std::pair{Eigen::Vector3d(position(a) + t * (position(b) - position(a))),
+                           double(g.sdf[std::size_t(a)]) + t * (double(g.sdf[std::size_t(b)]) - double(g.sdf[std::size_t(a)]))};
+        });
+      };
+      std::vector<int> polygon;
+      if (below.size() == 1)
+        polygon = {cut(below[0], above[0]), cut(below[0], above[1]), cut(below[0], above[2])};
+      else if (above.size() == 1)
+        polygon = {cut(below[0], above[0]), cut(below[1], above[0]), cut(below[2], above[0])};
+      else
+        polygon = {cut(below[0], above[0]), cut(below[0], above[1]), cut(below[1], above[1]), cut(below[1], above[0])};
+      Eigen::Vector3d up = Eigen::Vector3d::Zero();
+      for (auto v : above) up += position(v) / double(above.size());
+      for (auto v : below) up -= position(v) / double(below.size());
+      for (std::size_t k = 1; k + 1 < polygon.size(); ++k) {
+        std::array<int, 3> t{polygon[0], polygon[k], polygon[k + 1]};
+        const Eigen::Vector3d n = (iso.position[std::size_t(t[1])] - iso.position[std::size_t(t[0])])
+                                      .cross(iso.position[std::size_t(t[2])] - iso.position[std::size_t(t[0])]);
+        if (n.dot(up) < 0) std::swap(t[1], t[2]);
+        triangles.push_back(t);
+      }
+    }
+  }
+  // Clip to the part (signed distance <= 0), each triangle against the plane of its
+  // interpolated signed distance; vertices are the iso vertices kept and one per edge cut.
+  const std::int64_t n_iso = std::int64_t(iso.position.size());
+  EdgeVertices cuts;
+  std::vector<int> kept_iso(iso.position.size(), -1);
+  Vertices V;
+  std::vector<Eigen::Vector3d> out_points;
+  auto keep_iso = [&](int v) {
+    if (kept_iso[std::size_t(v)] < 0) {
+      kept_iso[std::size_t(v)] = int(out_points.size());
+      out_points.push_back(iso.position[std::size_t(v)]);
+    }
+    return kept_iso[std::size_t(v)];
+  };
+  std::vector<int> cut_index;  // cut vertex -> output vertex
+  std::vector<std::array<int, 3>> faces;
+  for (const auto& t : triangles) {
+    std::vector<int> polygon;
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
+      const double sa = iso.sdf[std::size_t(a)], sb = iso.sdf[std::size_t(b)];
+      if (sa <= 0) polygon.push_back(keep_iso(a));
+      if ((sa <= 0) != (sb <= 0)) {
+        const int c = cuts.get(n_iso + a, n_iso + b, [&] {
+          // The parameter from the edge's lower-numbered end, so both faces agree.
+          const int lo = std::min(a, b), hi = std::max(a, b);
+          const double s0 = iso.sdf[std::size_t(lo)], s1 = iso.sdf[std::size_t(hi)];
+          const double u = crossing_parameter(s0, s1, 0.0);
+          return std::pair{Eigen::Vector3d(iso.position[std::size_t(lo)] + u * (iso.position[std::size_t(hi)] - iso.position[std::size_t(lo)])), 0.0};
+        });
+        if (std::size_t(c) >= cut_index.size()) {
+          cut_index.push_back(int(out_points.size()));
+          out_points.push_back(cuts.position[std::size_t(c)]);
+        }
+        polygon.push_back(cut_index[std::size_t(c)]);
+      }
+    }
+    for (std::size_t k = 1; k + 1 < polygon.size(); ++k) faces.push_back({polygon[0], polygon[k], polygon[k + 1]});
+  }
+  V.resize(Eigen::Index(out_points.size()), 3);
+  for (std::size_t v = 0; v < out_points.size(); ++v) V.row(Eigen::Index(v)) = out_points[v].transpose();
+  return submesh(V, faces);
+}
+
+std::vector<TriangleMesh> connected_patches(const TriangleMesh& mesh) {
+  const std::vector<int> component = face_components(mesh);
+  const int count = component.empty() ? 0 : *std::max_element(component.begin(), component.end()) + 1;
+  std::vector<std::vector<std::array<int, 3>>> faces(static_cast<std::size_t>(count));
+  for (std::size_t f = 0; f < component.size(); ++f)
+    faces[std::size_t(component[f])].push_back({mesh.F(Eigen::Index(f), 0), mesh.F(Eigen::Index(f), 1), mesh.F(Eigen::Index(f), 2)});
+  std::vector<TriangleMesh> out;
+  for (const auto& f : faces) out.push_back(submesh(mesh.V, f));
+  return out;
+}
+
+TriangleMesh remeshed_patch(const TriangleMesh& patch, double edge) {
+  cgal::Surface s = cgal::to_surface(patch);
+  CGAL::Polygon_mesh_processing::isotropic_remeshing(faces(s), edge, s,
+                                                     CGAL::parameters::number_of_iterations(1).protect_constraints(false));
+  return cgal::to_triangle_mesh(s);
+}
+
+}  // namespace isolayer::slice
