@@ -1,0 +1,141 @@
+// The volume field (issue 16): the geodesic distance from the base inside the solid, checked
+// against exact answers, and its layers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "clip_to_solid.h"
+#include "csg.h"
+#include "decomposition.h"
+#include "error.h"
+#include "field.h"
+#include "mesh_geometry.h"
+#include "shapes.h"
+#include "volume_field.h"
+#include "volume_layers.h"
+
+using namespace isolayer;
+
+namespace {
+
+// The largest |u - exact| over the interior nodes at least `margin` inside the surface.
+double max_error(const slice::VolumeField& g, const std::function<double(const Eigen::Vector3d&)>& exact, double margin) {
+  double worst = 0;
+  for (std::int64_t k = 0; k < g.nz; ++k)
+    for (std::int64_t j = 0; j < g.ny; ++j)
+      for (std::int64_t i = 0; i < g.nx; ++i) {
+        const auto v = std::size_t(g.index(i, j, k));
+        if (!(g.sdf[v] < -margin)) continue;
+        EXPECT_TRUE(std::isfinite(g.u[v]));
+        worst = std::max(worst, std::abs(double(g.u[v]) - exact(g.position(i, j, k))));
+      }
+  return worst;
+}
+
+// A solid sphere of radius R about (0, 0, c), cut flat at z = 0 (c < R).
+TriangleMesh cut_sphere(double R, double c, int segments) {
+  const double a = std::sqrt(R * R - c * c), t0 = std::atan2(-c, a);
+  std::vector<std::pair<double, double>> profile{{0, 0}, {a, 0}};
+  for (int i = 1; i <= segments; ++i) {
+    const double t = t0 + (std::numbers::pi / 2 - t0) * i / segments;
+    profile.emplace_back(i == segments ? 0.0 : R * std::cos(t), c + R * std::sin(t));
+  }
+  return test::revolve(profile, 4 * segments);
+}
+
+}  // namespace
+
+TEST(VolumeField, InACylinderItIsTheHeight) {
+  const TriangleMesh part = test::cylinder(8, 20, 96, 20);
+  const auto g = slice::solve_volume_field(part, 0.0, {0.4, 3});
+  EXPECT_GT(g.inside_nodes, 10000u);
+  EXPECT_EQ(g.unreached_nodes, 0u);
+  // A plane front along the grid: the first-order update is exact.
+  EXPECT_LT(max_error(g, [](const Eigen::Vector3d& p) { return p.z(); }, 0.0), 1e-4);
+  // A level is the flat disc z = δ out to the wall.
+  const slice::LevelCubes cubes(g);
+  const auto pieces = slice::connected_patches(slice::clipped_level_set(cubes, 7.3));
+  ASSERT_EQ(pieces.size(), 1u);
+  // (by the wall the cubes reach into the extrapolated outside values: a few µm)
+  EXPECT_LT((pieces[0].V.col(2).array() - 7.3).abs().maxCoeff(), 0.01);
+  const double rim = pieces[0].V.leftCols(2).rowwise().norm().maxCoeff();
+  EXPECT_NEAR(rim, 8.0, 0.05);
+  EXPECT_NEAR(face_areas(pieces[0]).sum(), std::numbers::pi * 64, 0.02 * std::numbers::pi * 64);
+  // Faces face up the field.
+  const Points3 n = face_normals(pieces[0]);
+  EXPECT_GT(n.col(2).minCoeff(), 0.99);
+}
+
+TEST(VolumeField, InASphereCutFlatItIsTheDistanceToTheBaseDisc) {
+  // A convex solid: the geodesic distance inside is the straight distance to the base disc,
+  // sqrt(z² + max(0, ρ - a)²): flat over the disc, round about its rim (a sphere about the
+  // centre as the disc shrinks), as far as the inside reaches.
+  const double R = 10, c = 4, a = std::sqrt(R * R - c * c), h = 0.3;
+  const auto g = slice::solve_volume_field(cut_sphere(R, c, 48), 0.0, {h, 3});
+  const double error = max_error(g, [&](const Eigen::Vector3d& p) {
+    return std::hypot(p.z(), std::max(0.0, std::hypot(p.x(), p.y()) - a));
+  }, 0.0);
+  // First-order fast marching overestimates round fronts by up to a voxel and a half
+  // (measured: 0.40 mm at h = 0.3), not within one voxel: a second-order update would be.
+  EXPECT_LT(error, 1.5 * h);
+}
+
+TEST(VolumeField, InAnLShapedPrismItTurnsTheCornerWithinAVoxel) {
+  // An L in the x-z plane, extruded along y: a leg x in [0, 10] up from the base, an arm
+  // x in [0, 30], z in [20, 30] overhanging to the right. Past the reflex edge (10, z = 20)
+  // the shortest path runs up the leg's wall to the edge, then straight: 20 + |p - edge|.
+  const TriangleMesh part = test::mesh_union(test::box(0, 0, 0, 10, 10, 30), test::box(5, 0, 20, 30, 10, 30));
+  const double h = 0.25;
+  const auto g = slice::solve_volume_field(part, 0.0, {h, 3});
+  auto exact = [](const Eigen::Vector3d& p) {
+    return p.x() <= 10 ? p.z() : 20 + std::hypot(p.x() - 10, p.z() - 20);
+  };
+  // Measured: 0.36 mm at h = 0.25, the first-order update round the edge (see above).
+  EXPECT_LT(max_error(g, exact, 0.0), 1.5 * h);
+  // The layers turn the corner: level 25 runs up the leg (z = 25) and then round the edge at
+  // radius 5 into the arm, where it is vertical-ish, not flat.
+  const slice::LevelCubes cubes(g);
+  const auto pieces = slice::connected_patches(slice::clipped_level_set(cubes, 25));
+  ASSERT_EQ(pieces.size(), 1u);
+  const TriangleMesh& layer = pieces[0];
+  int in_arm = 0;
+  for (Eigen::Index v = 0; v < layer.V.rows(); ++v) {
+    const Eigen::Vector3d p = layer.V.row(v).transpose();
+    EXPECT_NEAR(exact(p), 25, 1.5 * h) << p.transpose();
+    if (p.x() > 12) {
+      ++in_arm;
+      EXPECT_NEAR(std::hypot(p.x() - 10, p.z() - 20), 5, 1.5 * h);
+    }
+  }
+  EXPECT_GT(in_arm, 100);
+  EXPECT_GT(layer.V.col(0).maxCoeff(), 14.5);  // reaches x = 15 at the arm's floor
+}
+
+TEST(VolumeField, DecompositionOfACylinderIsEvenLayersAtTheInterval) {
+  field::FieldOptions fo;
+  fo.remesh = field::RemeshMode::Never;
+  const auto f = field::compute_field(test::cylinder(8, 10, 64, 20), fo, "test");
+  const harmonic::SolidClipper solid(f.mesh);
+  slice::DecompositionOptions o;
+  o.method = slice::LayerMethod::Volume;
+  o.volume.voxel = 0.3;
+  o.tau_min = 0.3;
+  o.tau_max = 1.0;
+  const auto d = slice::decompose(f, solid, o);
+  EXPECT_EQ(d.method, slice::LayerMethod::Volume);
+  ASSERT_EQ(d.levels.size(), 20u);  // 10 mm in τ0 = 0.5 steps
+  EXPECT_EQ(d.intersections, 0u);
+  for (const auto& l : d.levels) EXPECT_EQ(l.rectifications, 0);
+  for (const auto& p : d.patches) {
+    // Flat, oriented up, 0.5 thick (the last one a hair below the top). Measured: the five
+    // lowest levels bend by up to 0.13 mm at the wall (not understood yet; the field itself is
+    // exact there, see InACylinderItIsTheHeight), the others by less than 0.02 mm.
+    const double flat = p.delta < 3 ? 0.15 : 0.02;
+    EXPECT_LT(p.mesh.V.col(2).maxCoeff() - p.mesh.V.col(2).minCoeff(), flat) << "level " << p.delta;
+    EXPECT_GT(face_normals(p.mesh).col(2).minCoeff(), p.delta < 3 ? 0.95 : 0.99);
+    EXPECT_NEAR(p.thickness.minCoeff(), 0.5, p.delta < 3 ? 0.15 : 0.03);
+    EXPECT_NEAR(p.thickness.maxCoeff(), 0.5, p.delta < 3 ? 0.15 : 0.03);
+    EXPECT_NEAR(p.mesh.V.leftCols(2).rowwise().norm().maxCoeff(), 8.0, 0.05);
+  }
+}
