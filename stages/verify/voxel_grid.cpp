@@ -19,10 +19,12 @@ GridFrame frame_around(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, dou
                        std::size_t max_voxels) {
   GridFrame f;
   f.voxel = voxel;
-  f.origin = lo - voxel * (margin - 0.5) * Eigen::Vector3d::Ones();
+  // Voxel centres on the fixed lattice (k + 1/2)·voxel whatever the box, so that two plans of
+  // one part see its interior (and the planar baseline) through the same voxels.
   double count = 1;
   for (int a = 0; a < 3; ++a) {
-    const double n = std::ceil((hi[a] - lo[a]) / voxel) + 2.0 * margin;
+    f.origin[a] = (std::floor(lo[a] / voxel) - margin + 0.5) * voxel;
+    const double n = std::ceil((hi[a] - f.origin[a]) / voxel + 0.5) + margin;
     f.dims[a] = static_cast<int>(std::max(1.0, n));
     count *= f.dims[a];
   }

@@ -30,7 +30,8 @@ struct GridFrame {
   }
 };
 
-// The frame of voxels of edge `voxel` covering the box [lo, hi] with `margin` voxels more on every side.
+// The frame of voxels of edge `voxel` covering the box [lo, hi] with `margin` voxels more on every side,
+// its centres on the lattice (k + 1/2)·voxel.
 // @throw InputError when it would hold more than `max_voxels` voxels (the message names the size).
 GridFrame frame_around(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double voxel, int margin,
                        std::size_t max_voxels);
