@@ -50,7 +50,7 @@ def main():
     for m in a.model:
         with tempfile.TemporaryDirectory() as out:
             timed([os.path.join(a.build, "bin", "isolayer"), "run", os.path.join(a.models, m), "-o", out, "-q"],
-                  f"isolayer run {m}")
+                  f"isolayer run {m}", ok=(0, 3))
             with open(os.path.join(out, "report.json")) as f:
                 reports.append((os.path.splitext(m)[0], json.load(f)))
     print("| model | faces | layers | patches | Eq. 11 rebuilds | intersections | thickness min / median / max mm "
