@@ -822,3 +822,26 @@ TEST(RunSummary, TellsLayersHtPathFilamentAndTime) {
   EXPECT_EQ(lines[3], "filament: 39.90 m (96.0 cm³); estimated print time 1 h 51 min; print.gcode");
   EXPECT_TRUE(run::summary_lines(nlohmann::json::object()).empty());
 }
+
+// The summary says plainly when curved layers are no better than planar ones, and gives the
+// verifier's figures and verdict.
+TEST(RunSummary, WarnsWhenCurvedIsNoBetterThanPlanarAndGivesTheVerdict) {
+  const auto report = nlohmann::json::parse(R"({
+    "ht": {"threshold": 1.5, "curved": {"fraction_above": 0.0664, "p99": 13.7}, "planar": {"fraction_above": 0.0549, "p99": 14.8}},
+    "verify": {"volume_ratio": 1.361, "coverage": 0.929, "fraction_outside": 0.0973, "unsupported_area_mm2": 443.2,
+               "planar_unsupported_area_mm2": 420.0, "collisions": {"material": 3000, "plate": 23}, "verdict": "fail",
+               "accepted": false, "gcode": "print.gcode", "failures": ["deposited volume is 136.1 %"]}})");
+  const auto lines = run::summary_lines(report);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[1], "warning: these curved layers are no better than planar ones by HT (6.64 % of boundary points above 1.50 "
+                      "against 5.49 %); slice.layers=volume may do better");
+  EXPECT_EQ(lines[2], "verify: volume 136.1 % of the part, coverage 92.9 %, outside 9.73 %, unsupported 443 mm² (planar 420), "
+                      "collisions 3023: fail");
+  const auto rejection = run::plan_rejection(report, "out");
+  ASSERT_TRUE(rejection);
+  EXPECT_NE(rejection->find("out/print.gcode fails verification"), std::string::npos) << *rejection;
+  EXPECT_NE(rejection->find("deposited volume is 136.1 %"), std::string::npos) << *rejection;
+  auto accepted = report;
+  accepted["verify"]["accepted"] = true;
+  EXPECT_FALSE(run::plan_rejection(accepted, "out"));
+}

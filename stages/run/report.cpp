@@ -65,6 +65,12 @@ std::vector<std::string> summary_lines(const nlohmann::json& r) {
     if (h.contains("planar"))
       s += ", planar " + percent(h["planar"]) + " (p99 " + number(h["planar"].value("p99", 0.0), 2) + ")";
     lines.push_back(s);
+    // Said plainly: the point of curved layers is to beat planar ones on HT (Fig. 27).
+    if (h.contains("planar") && h["curved"].value("fraction_above", 0.0) >= h["planar"].value("fraction_above", 0.0) &&
+        h["curved"].value("fraction_above", 0.0) > 0)
+      lines.push_back("warning: these curved layers are no better than planar ones by HT (" + percent(h["curved"]) +
+                      " of boundary points above " + number(h.value("threshold", 0.0), 2) + " against " +
+                      percent(h["planar"]) + "); slice.layers=volume may do better");
   }
   if (const auto& p = at(r, "path"); p.is_object())
     lines.push_back("path: " + number(p.value("length_mm", 0.0), 0) + " mm, " + p.value("points", nlohmann::json(0)).dump() +
