@@ -1,6 +1,7 @@
 // The volume field (issue 16): the geodesic distance from the base inside the solid, checked
 // against exact answers, and its layers.
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <numbers>
@@ -138,4 +139,22 @@ TEST(VolumeField, DecompositionOfACylinderIsEvenLayersAtTheInterval) {
     EXPECT_NEAR(p.thickness.maxCoeff(), 0.5, p.delta < 3 ? 0.15 : 0.03);
     EXPECT_NEAR(p.mesh.V.leftCols(2).rowwise().norm().maxCoeff(), 8.0, 0.05);
   }
+}
+
+// Deterministic whatever the thread count: the field and a level's layer, bit for bit.
+TEST(VolumeField, OneAndTwoThreadsGiveTheSameFieldAndLayers) {
+  const TriangleMesh part = test::mesh_union(test::box(0, 0, 0, 10, 10, 30), test::box(5, 0, 20, 30, 10, 30));
+  const auto solve = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    const auto g = slice::solve_volume_field(part, 0.0, {0.25, 3});
+    const slice::LevelCubes cubes(g);
+    return std::make_pair(g.u, slice::clipped_level_set(cubes, 25));
+  };
+  const auto [u1, layer1] = solve(1);
+  const auto [u2, layer2] = solve(2);
+  ASSERT_EQ(u1.size(), u2.size());
+  EXPECT_TRUE(u1 == u2);
+  ASSERT_EQ(layer1.V.rows(), layer2.V.rows());
+  EXPECT_TRUE(layer1.V == layer2.V);
+  EXPECT_TRUE(layer1.F == layer2.F);
 }
