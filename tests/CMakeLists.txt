@@ -1,4 +1,5 @@
-# Tests: GoogleTest through CTest. Tests may read ../shared/models; they fail (not skip)
+# Tests: GoogleTest through CTest. Tests read parts kept in the repository (tests/data/parts:
+# OpenSCAD sources beside them) and nothing outside it; they fail (not skip)
 # when it is missing, since the models are part of what is tested.
 include(GoogleTest)
 
@@ -8,7 +9,7 @@ target_link_libraries(isolayer_test_support PUBLIC isolayer_common GTest::gtest)
 target_compile_definitions(isolayer_test_support PUBLIC
   ISOLAYER_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   ISOLAYER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  ISOLAYER_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models")
+  ISOLAYER_TEST_PARTS_DIR="${PROJECT_SOURCE_DIR}/tests/data/parts")
 
 # isolayer_test(NAME SOURCES... LIBS ...): one test executable, its cases registered with CTest.
 function(isolayer_test name)

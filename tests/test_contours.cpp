@@ -205,11 +205,11 @@ TEST(Contours, ArtefactRoundTripsAndConformsToItsSchema) {
   }
 }
 
-TEST(Contours, CowHasOnePatchPerLegNearTheGround) {
-  const auto loaded = read_solid(test::model("cow.obj"));
+TEST(Contours, FourLegsHaveOnePatchPerLegNearTheGround) {
+  const auto loaded = read_solid(test::model("four_legs.stl"));
   const auto pp = prepare_ptr(loaded.mesh, field::RemeshMode::Auto);
   const Prepared& p = *pp;
-  EXPECT_EQ(p.field.base.l0.count(), 4u) << "four hooves";
+  EXPECT_EQ(p.field.base.l0.count(), 4u) << "four feet";
   const auto levels = levels_of(p);
   EXPECT_EQ(levels.front().patches.size(), 4u);
 }

@@ -80,7 +80,7 @@ TEST(FieldStage, ArtefactRoundTripsAndConformsToItsSchema) {
   EXPECT_EQ(g.delta_max, f.delta_max);
 }
 
-// Every model in ../shared/models gets a field: one body, a base, finite δ* >= 0.
+// Every test part (tests/data/parts) gets a field: one body, a base, finite δ* >= 0.
 class FieldOnModels : public ::testing::TestWithParam<const char*> {};
 TEST_P(FieldOnModels, ComputesAValidField) {
   const auto loaded = read_solid(test::model(GetParam()));
@@ -92,8 +92,8 @@ TEST_P(FieldOnModels, ComputesAValidField) {
   EXPECT_GT(f.delta_max, f.mesh.V.col(2).maxCoeff() * 0.99) << "δ* runs along the surface: at least the height";
 }
 INSTANTIATE_TEST_SUITE_P(Models, FieldOnModels,
-                         ::testing::Values("bunny.obj", "kitten.obj", "ring.obj", "cow.obj", "mushroom.obj",
-                                           "y_branch.obj", "arch_ring.obj", "tilted_cylinder.obj", "overhang_t.obj"),
+                         ::testing::Values("branches.stl", "standing_ring.stl", "four_legs.stl", "merging_branches.stl", "arch_two_feet.stl",
+                                           "block_boss.stl", "finned_plate.stl", "standing_perforated_plate.stl"),
                          [](const auto& info) {
                            std::string n = info.param;
                            return n.substr(0, n.find('.'));

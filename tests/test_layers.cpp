@@ -209,7 +209,7 @@ TEST(Layers, ArtefactsRoundTripAndConformToTheirSchemas) {
   }
 }
 
-// Every model in ../shared/models through field, contours, fill and harmonic: no failure,
+// Every test part (tests/data/parts) through field, contours, fill and harmonic: no failure,
 // and the counts of non-simple projections and clipped layers on record.
 class CurvedLayersOnModels : public ::testing::TestWithParam<const char*> {};
 TEST_P(CurvedLayersOnModels, AllLevelsAreProcessed) {
@@ -234,8 +234,8 @@ TEST_P(CurvedLayersOnModels, AllLevelsAreProcessed) {
             << report["harmonic"]["clipped_layers"] << " clipped layers\n";
 }
 INSTANTIATE_TEST_SUITE_P(Models, CurvedLayersOnModels,
-                         ::testing::Values("bunny.obj", "kitten.obj", "ring.obj", "cow.obj", "mushroom.obj",
-                                           "y_branch.obj", "arch_ring.obj", "tilted_cylinder.obj", "overhang_t.obj"),
+                         ::testing::Values("branches.stl", "standing_ring.stl", "four_legs.stl", "merging_branches.stl", "arch_two_feet.stl",
+                                           "block_boss.stl", "finned_plate.stl", "standing_perforated_plate.stl"),
                          [](const auto& info) {
                            std::string n = info.param;
                            return n.substr(0, n.find('.'));

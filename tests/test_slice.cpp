@@ -193,7 +193,8 @@ TEST(Slice, TrimmingMoreThanTheShareIsAnErrorNamingTheLevel) {
   }
 }
 
-// The paper's claim on real parts (Fig. 27): curved layers keep HT below the threshold far
+// The paper's claim on its kinds of part, multi-branch and genus one (Fig. 27; our own
+// tests/data/parts/branches and standing_ring): curved layers keep HT below the threshold far
 // more often than planar layers with as many layers, with no intersecting layers.
 class SliceOnModels : public ::testing::TestWithParam<const char*> {};
 TEST_P(SliceOnModels, CurvedLayersBeatPlanarOnHt) {
@@ -210,7 +211,7 @@ TEST_P(SliceOnModels, CurvedLayersBeatPlanarOnHt) {
             << " (planar " << report["ht"]["planar"]["p99"] << ")\n";
   EXPECT_LT(curved, 0.5 * planar);
 }
-INSTANTIATE_TEST_SUITE_P(Models, SliceOnModels, ::testing::Values("y_branch.obj", "arch_ring.obj"), [](const auto& info) {
+INSTANTIATE_TEST_SUITE_P(Models, SliceOnModels, ::testing::Values("branches.stl", "standing_ring.stl"), [](const auto& info) {
   std::string n = info.param;
   return n.substr(0, n.find('.'));
 });

@@ -44,7 +44,7 @@ std::filesystem::path temp_dir(const std::string& name) {
 }
 
 std::filesystem::path model(const std::string& file) {
-  const auto p = std::filesystem::path(ISOLAYER_MODELS_DIR) / file;
+  const auto p = std::filesystem::path(ISOLAYER_TEST_PARTS_DIR) / file;
   if (!std::filesystem::exists(p)) ADD_FAILURE() << "test model missing: " << p;
   return p;
 }

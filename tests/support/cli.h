@@ -19,7 +19,7 @@ Run run_program(const std::string& program, const std::vector<std::string>& args
 // A fresh empty directory under the system temp dir, removed at process exit.
 std::filesystem::path temp_dir(const std::string& name);
 
-std::filesystem::path model(const std::string& file);  // ../shared/models/<file>, which must exist
+std::filesystem::path model(const std::string& file);  // tests/data/parts/<file>, which must exist
 std::string read_text(const std::filesystem::path& path);
 void write_text(const std::filesystem::path& path, const std::string& text);
 // Every file below `dir`, as relative paths (for "no artefact left behind").
