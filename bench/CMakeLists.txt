@@ -9,3 +9,6 @@ find_package(benchmark REQUIRED)
 add_executable(isolayer-bench-kernels bench_kernels.cpp)
 target_link_libraries(isolayer-bench-kernels PRIVATE isolayer_meshio isolayer_printed_part isolayer_harmonic isolayer_path
   isolayer_test_support benchmark::benchmark)
+# The benchmarks measure the public models beside the repository (not needed to build or test);
+# ISOLAYER_MODELS in the environment names another folder.
+target_compile_definitions(isolayer-bench-kernels PRIVATE ISOLAYER_BENCH_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models")

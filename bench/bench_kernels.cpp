@@ -18,6 +18,7 @@
 #include "printed_part.h"
 #include "rings.h"
 #include "shapes.h"
+#include <cstdlib>
 
 using namespace isolayer;
 
@@ -25,7 +26,8 @@ namespace {
 
 const TriangleMesh& bunny() {
   static const TriangleMesh m = [] {
-    const auto path = std::filesystem::path(ISOLAYER_MODELS_DIR) / "bunny.obj";
+    const char* dir = std::getenv("ISOLAYER_MODELS");
+    const auto path = std::filesystem::path(dir ? dir : ISOLAYER_BENCH_MODELS_DIR) / "bunny.obj";
     return read_solid(path).mesh;
   }();
   return m;
