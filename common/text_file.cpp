@@ -1,6 +1,9 @@
 #include "text_file.h"
 
+#include "error.h"
+
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace isolayer {
@@ -14,6 +17,14 @@ void write_text_atomically(const std::filesystem::path& path, std::string_view t
     if (!out) throw std::runtime_error(temp.string() + ": cannot be written");
   }
   std::filesystem::rename(temp, path);
+}
+
+std::string read_text_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot be read");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 }  // namespace isolayer

@@ -52,13 +52,6 @@ void write_sidecar(const std::filesystem::path& artefact, const std::vector<Grid
 
 namespace {
 
-std::string read_whole(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot be read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::string shape_text(const h5::Shape& shape) {
   std::string t;
@@ -73,7 +66,7 @@ std::string shape_text(const h5::Shape& shape) {
 
 SidecarCheck check_sidecar(const std::filesystem::path& artefact) {
   const auto path = sidecar_path(artefact);
-  const std::string xml = read_whole(path);
+  const std::string xml = read_text_file(path);
   const h5::Reader r(artefact);
   SidecarCheck c;
   static const std::regex grid(R"re(<Grid\b)re");

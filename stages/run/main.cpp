@@ -15,6 +15,7 @@
 #include "plots.h"
 #include "runner.h"
 #include "version.h"
+#include "text_file.h"
 #include "viewer.h"
 
 namespace {
@@ -45,11 +46,8 @@ int view(const std::filesystem::path& gcode, std::filesystem::path html) {
     return kExitBadInput;
   }
   if (html.empty()) html = std::filesystem::path(gcode).replace_extension(".html");
-  std::ifstream in(gcode, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
   try {
-    write_viewer(text.str(), html);
+    write_viewer(read_text_file(gcode), html);
   } catch (const std::exception& e) {
     std::cerr << "isolayer: " << e.what() << "\n";
     return kExitInternal;

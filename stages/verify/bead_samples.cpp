@@ -37,12 +37,12 @@ PlanSamples sample_plan(const std::vector<post::Move>& moves, const SamplingOpti
   const auto block = [&] { return static_cast<std::int32_t>(out.blocks.size()) - 1; };
   const auto printed = [&] { return static_cast<std::int32_t>(out.beads.size()); };
   // Poses of the head along a move from the current pose, at most head_spacing apart, its end included.
-  const auto head_poses = [&](const post::Move& m, bool travel) {
+  const auto head_poses = [&](const post::Move& m) {
     const double length = (m.tip - tip).norm();
     const int n = std::max(1, static_cast<int>(std::ceil(length / o.head_spacing)));
     for (int s = 1; s <= n; ++s) {
       const double t = double(s) / n;
-      out.poses.push_back({(1 - t) * tip + t * m.tip, blend(axis, m.axis, t), block(), travel, m.line});
+      out.poses.push_back({(1 - t) * tip + t * m.tip, blend(axis, m.axis, t), block()});
     }
   };
   for (const post::Move& m : moves) {
@@ -51,7 +51,7 @@ PlanSamples sample_plan(const std::vector<post::Move>& moves, const SamplingOpti
         Block b;
         b.mark = m.layer;
         b.line = m.line;
-        b.first_sample = b.end_sample = printed();
+        b.first_sample = printed();
         out.blocks.push_back(b);
         break;
       }
@@ -59,7 +59,7 @@ PlanSamples sample_plan(const std::vector<post::Move>& moves, const SamplingOpti
         e = m.e;
         break;
       case post::Move::Kind::Travel: {
-        if (have_pose) head_poses(m, true);
+        if (have_pose) head_poses(m);
         tip = m.tip, axis = m.axis, have_pose = true;
         break;
       }
@@ -89,17 +89,15 @@ PlanSamples sample_plan(const std::vector<post::Move>& moves, const SamplingOpti
             b.thickness = thickness;
             b.length = length / n;
             b.block = block();
-            b.line = m.line;
             out.beads.push_back(b);
             for (const Eigen::Vector3d& p : {b.tip, Eigen::Vector3d(b.tip - thickness * b.axis)}) {
               out.lo = out.lo.cwiseMin(p - 0.5 * o.bead_width * Eigen::Vector3d::Ones());
               out.hi = out.hi.cwiseMax(p + 0.5 * o.bead_width * Eigen::Vector3d::Ones());
             }
           }
-          out.blocks.back().end_sample = printed();
-          head_poses(m, false);
+          head_poses(m);
         } else if (have_pose && length > 0) {
-          head_poses(m, true);  // a G1 move that deposits nothing moves the head like a travel
+          head_poses(m);  // a G1 move that deposits nothing moves the head like a travel
         }
         tip = m.tip, axis = m.axis, e = m.e, have_pose = true;
         break;

@@ -22,8 +22,7 @@ struct SamplingOptions {
 struct Block {
   post::LayerMark mark;
   std::size_t line = 0;            // of its ;LAYER: line
-  std::int32_t first_sample = 0;   // its bead samples are [first_sample, end_sample)
-  std::int32_t end_sample = 0;
+  std::int32_t first_sample = 0;   // its first bead sample: earlier material has a smaller index
   double volume = 0;               // filament volume deposited in it, mm³
 };
 
@@ -35,15 +34,12 @@ struct BeadSample {
   double thickness = 0;    // τ, mm
   double length = 0;       // along the path, mm
   std::int32_t block = 0;
-  std::size_t line = 0;    // the G*-code line of its move
   Eigen::Vector3d centre() const { return tip - 0.5 * thickness * axis; }
 };
 
 struct HeadPose {
   Eigen::Vector3d tip, axis;
   std::int32_t block = -1;   // the block it moves in (-1: before the first)
-  bool travel = false;
-  std::size_t line = 0;
 };
 
 struct PlanSamples {

@@ -2,15 +2,13 @@
 // post.h5) and the part's mesh (field.h5) alone, the way the printer will run it. A plan that
 // fails the [verify] thresholds is written and reported, and ends with exit status 3 unless
 // verify.accept is set.
-#include <fstream>
-#include <sstream>
-
 #include "error.h"
 #include "field_io.h"
 #include "gstar_code.h"
 #include "log.h"
 #include "post_io.h"
 #include "stage_cli.h"
+#include "text_file.h"
 #include "verify.h"
 #include "verify_io.h"
 #include "verify_params.h"
@@ -19,18 +17,11 @@ using namespace isolayer;
 
 namespace {
 
-std::string read_text(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string() + ": cannot be read (is the post stage's output beside post.h5?)");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 void run(const StageContext& ctx) {
   const verify::VerifyOptions o = verify::options_from(ctx.params, ctx.process);
   const std::filesystem::path gcode = ctx.inputs.at(0).parent_path() / post::kGStarFile;
-  const std::vector<post::Move> moves = post::parse_gstar(read_text(gcode), gcode.string());
+  const std::vector<post::Move> moves = post::parse_gstar(read_text_file(gcode), gcode.string());
   const field::FieldResult field = field::read_field(ctx.inputs.at(1));
   const verify::VerifyResult r = verify::verify_plan(moves, field.mesh, o);
   const bool accept = ctx.params.boolean("accept");

@@ -14,6 +14,8 @@
 namespace isolayer::verify {
 namespace {
 
+using post::fixed;  // the G*-code's fixed-point text
+
 constexpr double kHalfDiagonal = 0.8660254037844386;  // √3 / 2
 
 // Marks every voxel whose centre lies in a bead sample's box with the smallest print-order
@@ -112,12 +114,6 @@ std::string place(const Block& b, const Eigen::Vector3d& at) {
   return s.str();
 }
 
-std::string fixed(double v, int decimals) {
-  std::ostringstream s;
-  s.precision(decimals);
-  s << std::fixed << v;
-  return s.str();
-}
 
 // The block with the largest figure `key`, or -1 when every block has none.
 template <class Key>
