@@ -8,6 +8,7 @@
 
 #include "error.h"
 #include "h5file.h"
+#include "runner.h"
 #include "xdmf.h"
 
 namespace isolayer::run {
@@ -268,7 +269,7 @@ std::string run_dir_text(const json& j) {
 }
 
 int inspect_main(const std::filesystem::path& target, RunOptions o, bool as_json) {
-  try {
+  return exit_status_of([&] {
     std::error_code ec;
     json j;
     if (std::filesystem::is_directory(target, ec)) {
@@ -280,13 +281,7 @@ int inspect_main(const std::filesystem::path& target, RunOptions o, bool as_json
       std::cout << (as_json ? j.dump(2) + "\n" : artefact_text(j));
     }
     return kExitOk;
-  } catch (const InputError& e) {
-    if (*e.what()) std::cerr << "isolayer: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "isolayer: internal error: " << e.what() << "\n";
-    return kExitInternal;
-  }
+  });
 }
 
 }  // namespace isolayer::run

@@ -150,10 +150,22 @@ std::optional<std::string> stale_reason(const std::filesystem::path& output, con
 }
 
 
+int exit_status_of(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const InputError& e) {
+    if (*e.what()) std::cerr << "isolayer: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "isolayer: internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+}
+
 int verify_run(const RunOptions& o) {
   set_log_prefix("isolayer");
   set_log_quiet(o.quiet);
-  try {
+  return exit_status_of([&] {
     std::error_code ec;
     if (!std::filesystem::is_directory(o.out_dir, ec)) throw InputError(o.out_dir.string() + ": not a run directory");
     for (const char* name : {"post.h5", "field.h5"})
@@ -184,13 +196,7 @@ int verify_run(const RunOptions& o) {
       return kExitPlanRejected;
     }
     return kExitOk;
-  } catch (const InputError& e) {
-    if (*e.what()) std::cerr << "isolayer: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "isolayer: internal error: " << e.what() << "\n";
-    return kExitInternal;
-  }
+  });
 }
 
 std::vector<StageStatus> pipeline_status(const RunOptions& o) {

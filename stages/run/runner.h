@@ -4,6 +4,7 @@
 // exists, validates and was made from the same inputs, parameters and tool version
 // (makefile-style resume). Stops at the first failure, which the stage itself reports.
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,11 @@ std::optional<std::string> stale_reason(const std::filesystem::path& output, con
 
 // Returns the exit status for the command line.
 int run_pipeline(const RunOptions& options);
+
+// The exit status of a command's `body`: its own, or 2 with its one line on stderr for an
+// InputError (none for an empty message: the stage has said it), 1 with "internal error" for
+// anything else (DESIGN.md, "Command line").
+int exit_status_of(const std::function<int()>& body);
 
 // `isolayer verify DIR`: the verification stage alone on a finished run in options.out_dir
 // (its post.h5 with print.gcode beside it, and field.h5), its figures merged into
