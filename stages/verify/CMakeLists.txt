@@ -1,6 +1,6 @@
 # The verification stage: the plan judged from its G*-code and the part's mesh (algorithm
 # library: bead sampling, the voxel grid and its cone queries, the checks; artefact I/O; thin main).
-add_library(isolayer_verify STATIC bead_samples.cpp voxel_grid.cpp solid_columns.cpp verify.cpp verify_params.cpp)
+add_library(isolayer_verify STATIC bead_samples.cpp voxel_grid.cpp convex_intersection.cpp bead_support.cpp solid_columns.cpp verify.cpp verify_params.cpp)
 target_include_directories(isolayer_verify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # gstar_code (parse_gstar) from post, the exact nearest-triangle trees from common/printed_part.
 target_link_libraries(isolayer_verify PUBLIC isolayer_common isolayer_post isolayer_surface_trees PRIVATE TBB::tbb)

@@ -7,6 +7,7 @@
 #include <deque>
 #include <sstream>
 
+#include "bead_support.h"
 #include "solid_columns.h"
 #include "surface_trees.h"
 #include "voxel_grid.h"
@@ -42,6 +43,16 @@ std::vector<std::int32_t> rasterize_beads(const PlanSamples& plan, const GridFra
         }
   }
   return first;
+}
+
+// Each bead sample's box: s_d across, τ along the axis below the tip, its length along the path.
+std::vector<BeadBox> bead_boxes(const PlanSamples& plan, double width) {
+  std::vector<BeadBox> boxes(plan.beads.size());
+  for (std::size_t s = 0; s < plan.beads.size(); ++s) {
+    const BeadSample& b = plan.beads[s];
+    boxes[s] = {b.centre(), b.along, b.across, b.axis, Eigen::Vector3d(0.5 * b.length, 0.5 * width, 0.5 * b.thickness)};
+  }
+  return boxes;
 }
 
 // Dilates a mask by `r` voxels in every axis (a box of side 2r + 1, separable).
@@ -171,9 +182,8 @@ Cone SupportCone::below(const Eigen::Vector3d& edge, const Eigen::Vector3d& down
   Cone c;
   c.apex = edge;
   c.axis = down;
-  c.r0 = kHalfDiagonal * voxel;
   c.set_half_angle_tangent(tan_half);
-  c.length = thickness + voxel;
+  c.length = thickness + tolerance;
   return c;
 }
 
@@ -186,39 +196,40 @@ double enclosed_volume(const TriangleMesh& s) {
   return v / 6;
 }
 
-double planar_unsupported_area(const SolidColumns& columns, const std::vector<unsigned char>& interior,
-                               const GridFrame& f, double height, double layer,
+double planar_unsupported_area(const SolidColumns& columns, const GridFrame& f, double height, double layer,
                                const SupportCone& support, std::size_t& layers) {
   layers = static_cast<std::size_t>(std::ceil(height / layer - 1e-9));
-  // Planar layer k fills the interior between k·τ0 and (k + 1)·τ0: each interior voxel holds
-  // its layer's index, as the curved plan's voxels hold their print order.
-  std::vector<std::int32_t> layer_of(f.size(), MinPyramid::kEmpty);
-  for (int k = 0; k < f.dims[2]; ++k) {
-    const double z = f.origin.z() + k * f.voxel;
-    if (z <= 0) continue;
-    const auto index = static_cast<std::int32_t>(std::floor(z / layer));
-    for (int j = 0; j < f.dims[1]; ++j)
-      for (int i = 0; i < f.dims[0]; ++i)
-        if (interior[f.index(i, j, k)]) layer_of[f.index(i, j, k)] = index;
-  }
-  const MinPyramid material(f, std::move(layer_of));
-  // A footprint point of layer k at a column's centre, on the layer's top, is tested by the
-  // curved plan's cone where the column holds no material of layer k - 1 right below it
-  // (where it does, the cone holds it at its axis: supported).
+  // Layer k fills the columns inside the part at its mid-height, between k·τ0 and (k + 1)·τ0;
+  // a column cell of it is a box of one voxel square by τ0.
   const std::size_t nc = std::size_t(f.dims[0]) * f.dims[1];
-  std::vector<unsigned char> below(nc, 0), here(nc, 0);
-  std::vector<unsigned char> unsupported(nc, 0);
+  std::vector<unsigned char> below(nc, 0), here(nc, 0), unsupported(nc, 0);
+  const double reach = (layer + support.tolerance) * support.tan_half;  // the cone's widest radius
+  const int ring = static_cast<int>(std::ceil(reach / f.voxel + 0.5));
   std::size_t count = 0;
   for (std::size_t k = 0; k < layers; ++k) {
     const double z = (double(k) + 0.5) * layer;
     tbb::parallel_for(0, f.dims[1], [&](int j) {
+      for (int i = 0; i < f.dims[0]; ++i) here[std::size_t(j) * f.dims[0] + i] = columns.inside(i, j, z);
+    });
+    tbb::parallel_for(0, f.dims[1], [&](int j) {
       for (int i = 0; i < f.dims[0]; ++i) {
         const std::size_t at = std::size_t(j) * f.dims[0] + i;
-        here[at] = columns.inside(i, j, z);
         unsupported[at] = 0;
+        // On the plate, or right above a cell of the layer below (the cone's axis meets it).
         if (k == 0 || !here[at] || below[at]) continue;
         const Eigen::Vector3d top(f.origin.x() + i * f.voxel, f.origin.y() + j * f.voxel, (double(k) + 1) * layer);
-        unsupported[at] = !material.any_below(support.below(top, -Eigen::Vector3d::UnitZ(), layer), static_cast<std::int32_t>(k));
+        const Cone cone = support.below(top, -Eigen::Vector3d::UnitZ(), layer);
+        bool held = false;
+        for (int dj = -ring; dj <= ring && !held; ++dj)
+          for (int di = -ring; di <= ring && !held; ++di) {
+            const int ni = i + di, nj = j + dj;
+            if (ni < 0 || nj < 0 || ni >= f.dims[0] || nj >= f.dims[1] || !below[std::size_t(nj) * f.dims[0] + ni]) continue;
+            BeadBox cell;
+            cell.centre = Eigen::Vector3d(f.origin.x() + ni * f.voxel, f.origin.y() + nj * f.voxel, (double(k) - 0.5) * layer);
+            cell.half = Eigen::Vector3d(0.5 * f.voxel, 0.5 * f.voxel, 0.5 * layer);
+            held = intersects(cone, cell);
+          }
+        unsupported[at] = !held;
       }
     });
     for (std::size_t at = 0; at < nc; ++at) count += unsupported[at];
@@ -242,10 +253,10 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
   const GridFrame frame = frame_around(lo, hi, o.voxel, 3, o.max_voxels);
   const SolidColumns columns(part, frame);
   const std::vector<unsigned char> interior = columns.interior();
-  const SupportCone support{std::tan(std::acos(1 / o.ht_threshold)), o.voxel};
+  const SupportCone support{std::tan(std::acos(1 / o.ht_threshold)), o.support_tolerance};
   // The planar baseline first: its grid is freed before the plan's is made.
   if (o.planar_layer > 0)
-    r.planar_unsupported_area = planar_unsupported_area(columns, interior, frame, part.V.col(2).maxCoeff(), o.planar_layer,
+    r.planar_unsupported_area = planar_unsupported_area(columns, frame, part.V.col(2).maxCoeff(), o.planar_layer,
                                                         support, r.planar_layers);
   const MinPyramid printed(frame, rasterize_beads(plan, frame, o.sampling.bead_width));
 
@@ -262,10 +273,11 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
     r.uncovered = uncovered_regions(interior, covered, frame);
   }
 
-  // Per bead sample: outside the part, and each edge's support.
+  // Per bead sample: outside the part, and each edge's support against the earlier beads' boxes.
+  const double width = o.sampling.bead_width;
+  const BeadBoxIndex boxes(bead_boxes(plan, width), std::max(2 * o.sampling.spacing, width), o.max_voxels);
   part::SurfaceTrees trees;
   trees.add(part, 0);
-  const double width = o.sampling.bead_width;
   std::vector<unsigned char> outside(plan.beads.size(), 0), unsupported(2 * plan.beads.size(), 0);
   std::vector<Eigen::Vector3d> edge_at(2 * plan.beads.size());
   tbb::parallel_for(std::size_t(0), plan.beads.size(), [&](std::size_t s) {
@@ -278,7 +290,7 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
     for (int side = 0; side < 2; ++side) {
       const Cone cone = support.below(b.tip + (side ? 0.5 : -0.5) * width * b.across, -b.axis, b.thickness);
       edge_at[2 * s + side] = cone.apex;
-      unsupported[2 * s + side] = !(cone.lowest_z() <= 0 || printed.any_below(cone, before));
+      unsupported[2 * s + side] = !(cone.lowest_z() <= 0 || boxes.any_before(cone, before));
     }
   });
 

@@ -5,14 +5,14 @@
 //  - the deposited volume against the part's volume;
 //  - coverage: the share of the part's interior within reach of a bead;
 //  - bead samples whose centre lies outside the part;
-//  - unsupported bead edges: no material printed in an earlier `;LAYER:` block (nor the build
-//    plate) below the edge inside the cone that the HT threshold of Eq. 1 allows about the
-//    nozzle axis (half-angle acos(1 / HT): 48.2° for HT = 1.5), the same test on planar layers
-//    of thickness τ0 with a vertical nozzle for comparison;
+//  - unsupported bead edges: no bead box of an earlier `;LAYER:` block (nor the build plate)
+//    meets the cone below the edge that the HT threshold of Eq. 1 allows about the nozzle axis
+//    (half-angle acos(1 / HT): 48.2° for HT = 1.5), tested exactly against the boxes; the same
+//    test on planar layers of thickness τ0 with a vertical nozzle for comparison;
 //  - head collisions: the nozzle cone above the tip against material of earlier blocks and
 //    against the build plate (z = 0), at every bead sample and along every travel.
-// All on one voxel grid: a voxel is a bead's where its centre lies in the bead's box, and holds
-// the print-order index of the first bead sample that filled it.
+// Volume, coverage and the head on one voxel grid: a voxel is a bead's where its centre lies in
+// the bead's box, and holds the print-order index of the first bead sample that filled it.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
@@ -50,6 +50,7 @@ struct VerifyOptions {
   double reach = 0.25;              // mm: an interior point this close to a bead (max-norm, in whole voxels) is covered
   double outside_tolerance = 0.25;  // mm: a bead centre farther than this outside the part is outside; at least 0.87 voxel
   double ht_threshold = 1.5;        // Eq. 1
+  double support_tolerance = 0.05;  // mm the support cone reaches deeper than the bead is thick (SupportCone)
   double planar_layer = 0.5;        // τ0 of the planar baseline, mm; 0: none
   HeadCone head;
   double collision_tolerance = 0.25;  // mm the head cone is shrunk by: contact closer than this is not a collision
@@ -104,22 +105,21 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
 double enclosed_volume(const TriangleMesh& surface);
 
 // The cone below a bead's top edge inside which material printed earlier supports it: the
-// half-angle HT allows (Eq. 1: tan_half = tan(acos(1 / HT))), down to the bead's thickness;
-// with the voxel's tolerance, since material is seen by voxel centres: half a voxel's
-// diagonal wider at the apex, one voxel deeper (the highest voxel centre inside material lies
-// up to a voxel below its top).
+// half-angle HT allows (Eq. 1: tan_half = tan(acos(1 / HT))), its apex at the edge, as deep as
+// the bead is thick and `tolerance` more (the top of the layer below, where it touches the
+// bead's bottom, is exactly τ down; the tolerance absorbs the G*-code's rounding of E and the
+// flat boxes standing for a curved layer). Tested against the beads' exact boxes (bead_support.h).
 struct SupportCone {
   double tan_half = 1.118033988749895;  // HT 1.5
-  double voxel = 0.25;                  // mm
+  double tolerance = 0.05;              // mm
   Cone below(const Eigen::Vector3d& edge, const Eigen::Vector3d& down, double thickness) const;
 };
 
 // The unsupported area (mm²) of planar layers of thickness `layer` with a vertical nozzle, by
-// the same voxel test as a plan's beads: each footprint point of a layer, at the frame's column
-// centres on the layer's top, against the layers below. `interior`: columns.interior(). Also
-// returns the number of layers.
-double planar_unsupported_area(const SolidColumns& columns, const std::vector<unsigned char>& interior,
-                               const GridFrame& frame, double height, double layer,
+// the same test as a plan's beads: each footprint point of a layer, at the frame's column
+// centres on the layer's top, its support cone against the boxes of the layer below (one box
+// per column cell of that layer's cross-section). Also returns the number of layers.
+double planar_unsupported_area(const SolidColumns& columns, const GridFrame& frame, double height, double layer,
                                const SupportCone& support, std::size_t& layers);
 
 }  // namespace isolayer::verify

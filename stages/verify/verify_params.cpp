@@ -14,6 +14,8 @@ std::vector<ParamSpec> param_specs() {
       number_param("reach_mm", 0.25, 0, 10, "mm", "an interior point this close to a bead (in whole voxels, max-norm) counts as covered"),
       number_param("outside_tolerance_mm", 0.25, 0, 100, "mm",
                    "a bead sample's centre farther than this outside the part is outside (at least 0.87 voxel_mm)"),
+      number_param("support_tolerance_mm", 0.05, 0, 10, "mm",
+                   "a bead edge's support cone (HT's half-angle, down the axis) reaches this much deeper than the bead is thick"),
       bool_param("planar_baseline", true, "also measure the unsupported area of planar layers of process.tau0_mm (the comparison)"),
       number_param("head_tip_radius_mm", 0.5, 0, 100, "mm", "radius of the nozzle cone at the tip"),
       number_param("head_half_angle_deg", 30, 0, 89, "deg", "half-angle of the nozzle cone", true),
@@ -45,6 +47,7 @@ VerifyOptions options_from(const Params& p, const Params& process) {
                      " is below 0.87 verify.voxel_mm = " + param_text(o.voxel) +
                      ": the verifier's inside test is exact only beyond half a voxel's diagonal");
   o.ht_threshold = process.number("ht_threshold");
+  o.support_tolerance = p.number("support_tolerance_mm");
   o.planar_layer = p.boolean("planar_baseline") ? process.number("tau0_mm") : 0;
   o.head.tip_radius = p.number("head_tip_radius_mm");
   o.head.half_angle = p.number("head_half_angle_deg") * std::numbers::pi / 180;
