@@ -278,7 +278,8 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
   const BeadBoxIndex boxes(bead_boxes(plan, width), std::max(2 * o.sampling.spacing, width), o.max_voxels);
   part::SurfaceTrees trees;
   trees.add(part, 0);
-  std::vector<unsigned char> outside(plan.beads.size(), 0), unsupported(2 * plan.beads.size(), 0);
+  std::vector<unsigned char> outside(plan.beads.size(), 0);
+  std::vector<double> unsupported(2 * plan.beads.size(), 0);  // width of each half-bead left unsupported, mm
   std::vector<Eigen::Vector3d> edge_at(2 * plan.beads.size());
   tbb::parallel_for(std::size_t(0), plan.beads.size(), [&](std::size_t s) {
     const BeadSample& b = plan.beads[s];
@@ -287,10 +288,24 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
     if (!(frame.contains(cell) && interior[frame.index(cell[0], cell[1], cell[2])]))
       outside[s] = std::sqrt(trees.nearest(c).squared_distance) > o.outside_tolerance;
     const std::int32_t before = plan.blocks[std::size_t(b.block)].first_sample;
+    // A footprint point `inset` from the edge (towards the bead's centre line) held by earlier beads or the plate.
+    auto held = [&](int side, double inset) {
+      const Cone cone = support.below(b.tip + (side ? 1 : -1) * (0.5 * width - inset) * b.across, -b.axis, b.thickness);
+      return cone.lowest_z() <= 0 || boxes.any_before(cone, before);
+    };
     for (int side = 0; side < 2; ++side) {
-      const Cone cone = support.below(b.tip + (side ? 0.5 : -0.5) * width * b.across, -b.axis, b.thickness);
-      edge_at[2 * s + side] = cone.apex;
-      unsupported[2 * s + side] = !(cone.lowest_z() <= 0 || boxes.any_before(cone, before));
+      edge_at[2 * s + side] = b.tip + (side ? 0.5 : -0.5) * width * b.across;
+      if (held(side, 0)) continue;
+      // The unsupported width, as the planar baseline measures its footprint: how far in from the
+      // edge the support begins (by bisection to 1/64 of the bead's width), the whole half-bead
+      // where even its centre line is unsupported.
+      double lo = 0, hi = 0.5 * width;
+      if (held(side, hi))
+        for (int step = 0; step < 5; ++step) {
+          const double mid = 0.5 * (lo + hi);
+          (held(side, mid) ? hi : lo) = mid;
+        }
+      unsupported[2 * s + side] = hi;
     }
   });
 
@@ -330,8 +345,8 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
     }
     for (int side = 0; side < 2; ++side) {
       ++r.edges;
-      if (!unsupported[2 * s + side]) continue;
-      const double area = 0.5 * width * b.length;
+      if (unsupported[2 * s + side] == 0) continue;
+      const double area = unsupported[2 * s + side] * b.length;
       if (f.unsupported_area == 0) f.unsupported_at = edge_at[2 * s + side];
       f.unsupported_area += area;
       r.unsupported_area += area;

@@ -7,8 +7,9 @@
 //  - bead samples whose centre lies outside the part;
 //  - unsupported bead edges: no bead box of an earlier `;LAYER:` block (nor the build plate)
 //    meets the cone below the edge that the HT threshold of Eq. 1 allows about the nozzle axis
-//    (half-angle acos(1 / HT): 48.2° for HT = 1.5), tested exactly against the boxes; the same
-//    test on planar layers of thickness τ0 with a vertical nozzle for comparison;
+//    (half-angle acos(1 / HT): 48.2° for HT = 1.5), tested exactly against the boxes, and the
+//    footprint area beyond the support (how far in from the edge support begins); the same test
+//    on planar layers of thickness τ0 with a vertical nozzle for comparison;
 //  - head collisions: the nozzle cone above the tip against material of earlier blocks and
 //    against the build plate (z = 0), at every bead sample and along every travel.
 // Volume, coverage and the head on one voxel grid: a voxel is a bead's where its centre lies in
@@ -82,7 +83,7 @@ struct VerifyResult {
   double coverage = 0;
   std::size_t samples = 0, outside_samples = 0;
   double fraction_outside = 0;
-  double unsupported_area = 0;          // mm², bead footprint by half-beads
+  double unsupported_area = 0;          // mm², bead footprint beyond the support: per edge, the width in from it that no cone holds, times the sample's length
   std::size_t unsupported_edges = 0, edges = 0;
   double planar_unsupported_area = 0;   // mm², planar layers of planar_layer
   std::size_t planar_layers = 0;
