@@ -18,16 +18,6 @@ Eigen::Vector3d extent_of(const BeadBox& b) {
   return e;
 }
 
-// The cone's bounding box: its two end disks' boxes.
-void cone_bounds(const Cone& c, Eigen::Vector3d& lo, Eigen::Vector3d& hi) {
-  const Eigen::Vector3d end = c.apex + c.length * c.axis;
-  const double r_end = c.r0 + c.length * c.tan_half;
-  Eigen::Vector3d disk;  // a unit disk's half-extent about an axis n: sqrt(1 - n_a²)
-  for (int a = 0; a < 3; ++a) disk[a] = std::sqrt(std::max(0.0, 1 - c.axis[a] * c.axis[a]));
-  lo = (c.apex - c.r0 * disk).cwiseMin(end - r_end * disk);
-  hi = (c.apex + c.r0 * disk).cwiseMax(end + r_end * disk);
-}
-
 }  // namespace
 
 Eigen::Vector3d farthest_point(const BeadBox& b, const Eigen::Vector3d& d) {
@@ -35,20 +25,32 @@ Eigen::Vector3d farthest_point(const BeadBox& b, const Eigen::Vector3d& d) {
   return b.centre + sa * b.half[0] * b.along + sc * b.half[1] * b.across + sx * b.half[2] * b.axis;
 }
 
-Eigen::Vector3d farthest_point(const Cone& c, const Eigen::Vector3d& d) {
-  // A cone's farthest point lies on the rim of one of its end disks (or at its apex when r0 = 0).
-  // Along the axis every rim point is as far: the centres then (the rounding left in the radial
-  // part of such a direction is no direction at all).
-  const Eigen::Vector3d radial = d - d.dot(c.axis) * c.axis;
-  const double n = radial.norm();
-  const Eigen::Vector3d out = n > 1e-9 * d.norm() ? Eigen::Vector3d(radial / n) : Eigen::Vector3d::Zero();
-  const Eigen::Vector3d at_apex = c.apex + c.r0 * out;
-  const Eigen::Vector3d at_end = c.apex + c.length * c.axis + (c.r0 + c.length * c.tan_half) * out;
-  return at_apex.dot(d) >= at_end.dot(d) ? at_apex : at_end;
+bool CappedCone::contains(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d d = p - apex;
+  const double n = d.norm();
+  return n <= radius && d.dot(axis) >= cos_half * n;
 }
 
-bool intersects(const Cone& cone, const BeadBox& box) {
-  const Eigen::Vector3d middle = cone.apex + 0.5 * cone.length * cone.axis;
+double CappedCone::lowest_z() const { return farthest_point(*this, -Eigen::Vector3d::UnitZ()).z(); }
+
+Eigen::Vector3d farthest_point(const CappedCone& c, const Eigen::Vector3d& d) {
+  const double n = d.norm();
+  if (n == 0) return c.apex;
+  const double along = d.dot(c.axis);
+  // A direction inside the cone: the cap's point along it.
+  if (along >= c.cos_half * n) return c.apex + c.radius / n * d;
+  // Otherwise the rim circle where the cap meets the cone's side, or the apex. Along the axis
+  // (backwards) every rim point is as far: any will do (the rounding left in the radial part of
+  // such a direction is no direction at all).
+  const Eigen::Vector3d radial = d - along * c.axis;
+  const double r = radial.norm();
+  const Eigen::Vector3d out = r > 1e-9 * n ? Eigen::Vector3d(radial / r) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d rim = c.apex + c.radius * (c.cos_half * c.axis + c.sin_half * out);
+  return (rim - c.apex).dot(d) > 0 ? rim : c.apex;
+}
+
+bool intersects(const CappedCone& cone, const BeadBox& box) {
+  const Eigen::Vector3d middle = cone.apex + 0.5 * cone.radius * cone.axis;
   return convex_solids_intersect([&](const Eigen::Vector3d& d) { return farthest_point(cone, d); },
                                  [&](const Eigen::Vector3d& d) { return farthest_point(box, d); }, middle - box.centre);
 }
@@ -104,10 +106,9 @@ BeadBoxIndex::BeadBoxIndex(std::vector<BeadBox> boxes, double cell, std::size_t 
   }
 }
 
-bool BeadBoxIndex::any_before(const Cone& cone, std::int32_t before) const {
+bool BeadBoxIndex::any_before(const CappedCone& cone, std::int32_t before) const {
   if (boxes_.empty() || before <= 0) return false;
-  Eigen::Vector3d lo, hi;
-  cone_bounds(cone, lo, hi);
+  const Eigen::Vector3d lo = cone.apex.array() - cone.radius, hi = cone.apex.array() + cone.radius;
   Cell from, to;
   for (int a = 0; a < 3; ++a) {
     from[a] = static_cast<int>(std::floor((lo[a] - origin_[a]) / cell_));
@@ -123,7 +124,8 @@ bool BeadBoxIndex::any_before(const Cone& cone, std::int32_t before) const {
           const std::int32_t s = entries_[e];
           if (s >= before) break;  // ascending: the rest were printed later
           const BeadBox& b = boxes_[std::size_t(s)];
-          if (cone.may_touch(b.centre, b.bounding_radius()) && intersects(cone, b)) return true;
+          const double reach = cone.radius + b.bounding_radius();
+          if ((b.centre - cone.apex).squaredNorm() <= reach * reach && intersects(cone, b)) return true;
         }
       }
   return false;

@@ -178,12 +178,13 @@ void judge(VerifyResult& r, const VerifyOptions& o) {
 
 }  // namespace
 
-Cone SupportCone::below(const Eigen::Vector3d& edge, const Eigen::Vector3d& down, double thickness) const {
-  Cone c;
+CappedCone SupportCone::below(const Eigen::Vector3d& edge, const Eigen::Vector3d& down, double thickness) const {
+  CappedCone c;
   c.apex = edge;
   c.axis = down;
-  c.set_half_angle_tangent(tan_half);
-  c.length = thickness + tolerance;
+  c.cos_half = 1 / ht;
+  c.sin_half = std::sqrt(1 - c.cos_half * c.cos_half);
+  c.radius = ht * thickness + tolerance;
   return c;
 }
 
@@ -203,7 +204,7 @@ double planar_unsupported_area(const SolidColumns& columns, const GridFrame& f, 
   // a column cell of it is a box of one voxel square by τ0.
   const std::size_t nc = std::size_t(f.dims[0]) * f.dims[1];
   std::vector<unsigned char> below(nc, 0), here(nc, 0), unsupported(nc, 0);
-  const double reach = (layer + support.tolerance) * support.tan_half;  // the cone's widest radius
+  const double reach = (support.ht * layer + support.tolerance) * std::sqrt(1 - 1 / (support.ht * support.ht));  // widest
   const int ring = static_cast<int>(std::ceil(reach / f.voxel + 0.5));
   std::size_t count = 0;
   for (std::size_t k = 0; k < layers; ++k) {
@@ -218,7 +219,7 @@ double planar_unsupported_area(const SolidColumns& columns, const GridFrame& f, 
         // On the plate, or right above a cell of the layer below (the cone's axis meets it).
         if (k == 0 || !here[at] || below[at]) continue;
         const Eigen::Vector3d top(f.origin.x() + i * f.voxel, f.origin.y() + j * f.voxel, (double(k) + 1) * layer);
-        const Cone cone = support.below(top, -Eigen::Vector3d::UnitZ(), layer);
+        const CappedCone cone = support.below(top, -Eigen::Vector3d::UnitZ(), layer);
         bool held = false;
         for (int dj = -ring; dj <= ring && !held; ++dj)
           for (int di = -ring; di <= ring && !held; ++di) {
@@ -253,7 +254,7 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
   const GridFrame frame = frame_around(lo, hi, o.voxel, 3, o.max_voxels);
   const SolidColumns columns(part, frame);
   const std::vector<unsigned char> interior = columns.interior();
-  const SupportCone support{std::tan(std::acos(1 / o.ht_threshold)), o.support_tolerance};
+  const SupportCone support{o.ht_threshold, o.support_tolerance};
   // The planar baseline first: its grid is freed before the plan's is made.
   if (o.planar_layer > 0)
     r.planar_unsupported_area = planar_unsupported_area(columns, frame, part.V.col(2).maxCoeff(), o.planar_layer,
@@ -290,7 +291,7 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
     const std::int32_t before = plan.blocks[std::size_t(b.block)].first_sample;
     // A footprint point `inset` from the edge (towards the bead's centre line) held by earlier beads or the plate.
     auto held = [&](int side, double inset) {
-      const Cone cone = support.below(b.tip + (side ? 1 : -1) * (0.5 * width - inset) * b.across, -b.axis, b.thickness);
+      const CappedCone cone = support.below(b.tip + (side ? 1 : -1) * (0.5 * width - inset) * b.across, -b.axis, b.thickness);
       return cone.lowest_z() <= 0 || boxes.any_before(cone, before);
     };
     for (int side = 0; side < 2; ++side) {

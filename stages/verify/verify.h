@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "bead_samples.h"
+#include "bead_support.h"
 #include "mesh.h"
 #include "voxel_grid.h"
 
@@ -105,15 +106,13 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
 // The volume a closed outward-oriented surface encloses (divergence theorem), mm³.
 double enclosed_volume(const TriangleMesh& surface);
 
-// The cone below a bead's top edge inside which material printed earlier supports it: the
-// half-angle HT allows (Eq. 1: tan_half = tan(acos(1 / HT))), its apex at the edge, as deep as
-// the bead is thick and `tolerance` more (the top of the layer below, where it touches the
-// bead's bottom, is exactly τ down; the tolerance absorbs the G*-code's rounding of E and the
-// flat boxes standing for a curved layer). Tested against the beads' exact boxes (bead_support.h).
+// The region below a bead's top edge inside which material printed earlier supports it
+// (bead_support.h): within HT·τ of the edge and acos(1 / HT) of the axis (Eq. 1), the radius
+// `tolerance` more (the G*-code's rounding of E, and flat boxes standing for a curved layer).
 struct SupportCone {
-  double tan_half = 1.118033988749895;  // HT 1.5
-  double tolerance = 0.05;              // mm
-  Cone below(const Eigen::Vector3d& edge, const Eigen::Vector3d& down, double thickness) const;
+  double ht = 1.5;          // Eq. 1's threshold
+  double tolerance = 0.05;  // mm
+  CappedCone below(const Eigen::Vector3d& edge, const Eigen::Vector3d& down, double thickness) const;
 };
 
 // The unsupported area (mm²) of planar layers of thickness `layer` with a vertical nozzle, by

@@ -15,7 +15,7 @@ std::vector<ParamSpec> param_specs() {
       number_param("outside_tolerance_mm", 0.25, 0, 100, "mm",
                    "a bead sample's centre farther than this outside the part is outside (at least 0.87 voxel_mm)"),
       number_param("support_tolerance_mm", 0.05, 0, 10, "mm",
-                   "a bead edge's support cone (HT's half-angle, down the axis) reaches this much deeper than the bead is thick"),
+                   "a bead edge's support region (within HT·τ of it and HT's half-angle of the axis) reaches this much farther"),
       bool_param("planar_baseline", true, "also measure the unsupported area of planar layers of process.tau0_mm (the comparison)"),
       number_param("head_tip_radius_mm", 0.5, 0, 100, "mm", "radius of the nozzle cone at the tip"),
       number_param("head_half_angle_deg", 30, 0, 89, "deg", "half-angle of the nozzle cone", true),
