@@ -844,4 +844,12 @@ TEST(RunSummary, WarnsWhenCurvedIsNoBetterThanPlanarAndGivesTheVerdict) {
   auto accepted = report;
   accepted["verify"]["accepted"] = true;
   EXPECT_FALSE(run::plan_rejection(accepted, "out"));
+  // Overhangs left by surface layers point to the volume field's layers; nothing else does.
+  EXPECT_EQ(rejection->find("slice.layers=volume"), std::string::npos) << *rejection;
+  auto overhangs = report;
+  overhangs["layers"] = {{"method", "surface"}};
+  overhangs["verify"]["failures"].push_back("unsupported bead footprint 45 mm²");
+  EXPECT_NE(run::plan_rejection(overhangs, "out")->find("--set slice.layers=volume"), std::string::npos);
+  overhangs["layers"]["method"] = "volume";
+  EXPECT_EQ(run::plan_rejection(overhangs, "out")->find("slice.layers=volume"), std::string::npos);
 }

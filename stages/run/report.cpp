@@ -97,7 +97,17 @@ std::optional<std::string> plan_rejection(const nlohmann::json& r, const std::fi
   const auto& v = at(r, "verify");
   if (!v.is_object() || v.value("verdict", std::string()) != "fail" || v.value("accepted", false)) return std::nullopt;
   std::string why;
-  for (const auto& f : v.value("failures", nlohmann::json::array())) why += "\n  - " + f.get<std::string>();
+  bool unsupported = false;
+  for (const auto& f : v.value("failures", nlohmann::json::array())) {
+    why += "\n  - " + f.get<std::string>();
+    unsupported = unsupported || f.get<std::string>().starts_with("unsupported");
+  }
+  // What a user can do about it: surface layers that leave overhangs have the volume field's
+  // layers, supported by construction (issue 16), as the other choice.
+  const auto& l = at(r, "layers");
+  if (unsupported && l.is_object() && l.value("method", std::string()) == "surface")
+    why += "\n  the paper's surface layers leave these overhangs: --set slice.layers=volume builds layers from the "
+           "distance inside the solid, supported by construction";
   return (dir / v.value("gcode", std::string("print.gcode"))).string() +
          " fails verification: do not print it (verify.accept=true keeps it anyway):" + why;
 }
