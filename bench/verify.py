@@ -3,6 +3,11 @@
 and the verifier's figures from each run's report.json.
 
     /usr/bin/python3 bench/verify.py [--build DIR] [--models DIR] [--keep DIR] [--set KEY=VALUE]... [MODEL ...]
+    /usr/bin/python3 bench/verify.py --reverify DIR [MODEL ...]
+
+--reverify runs only `isolayer verify` again on the plans an earlier --keep DIR left (a changed
+verifier judging the same plans); its "verify s" and "run s" columns are then the verify
+command's wall time.
 
 MODEL is a file name in --models (default ../shared/models) or a path. Prints one markdown row per
 model: layers, deposited volume over the part's, coverage, bead samples outside, unsupported bead
@@ -41,6 +46,7 @@ def main():
     ap.add_argument("--models", default=os.path.join(ROOT, "..", "shared", "models"))
     ap.add_argument("--keep", help="keep each run in KEEP/<model>")
     ap.add_argument("--set", action="append", default=[], help="a parameter for every run")
+    ap.add_argument("--reverify", help="verify again the plans kept in this folder by an earlier --keep")
     ap.add_argument("model", nargs="*", default=MODELS)
     a = ap.parse_args()
     print("| model | layers | volume | coverage | outside | unsupported mm², curved / planar | collisions "
@@ -49,6 +55,21 @@ def main():
     for m in a.model:
         path = m if os.path.sep in m else os.path.join(a.models, m)
         name = os.path.splitext(os.path.basename(m))[0]
+        if a.reverify:
+            out = os.path.join(a.reverify, name)
+            if not os.path.exists(os.path.join(out, "print.gcode")):
+                print(f"| {name} | no plan kept in {out} |", flush=True)
+                continue
+            cmd = [os.path.join(a.build, "bin", "isolayer"), "verify", out, "-q"] + [x for s in a.set for x in ("--set", s)]
+            p = subprocess.run(["/usr/bin/time", "-f", "%e"] + cmd, capture_output=True, text=True)
+            if p.returncode not in (0, 3):
+                raise SystemExit(f"verify.py: isolayer verify {out} failed (exit {p.returncode}):\n{p.stderr[-3000:]}")
+            wall = float(p.stderr.strip().splitlines()[-1])
+            with open(os.path.join(out, "report.json")) as f:
+                r = json.load(f)
+            r["timing_s"]["verify"] = wall  # the report keeps the planning run's stage times
+            print(row(name, r, wall), flush=True)
+            continue
         with tempfile.TemporaryDirectory() as tmp:
             out = os.path.join(a.keep, name) if a.keep else tmp
             cmd = [os.path.join(a.build, "bin", "isolayer"), "run", path, "-o", out, "-q", "--force"]
