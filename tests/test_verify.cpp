@@ -252,18 +252,15 @@ TEST(MinPyramid, ConeQueriesMatchBruteForce) {
 // but for the ring the support cone reaches from the stem.
 TEST(Verify, PlanarBaselineFindsTheCapsUnderside) {
   const TriangleMesh part = test::revolve({{0, 0}, {5, 0}, {5, 10}, {10, 10}, {10, 12}, {0, 12}}, 256);
-  const double voxel = 0.25;
-  const GridFrame f = frame_around({-11, -11, 0}, {11, 11, 12}, voxel, 2, 1u << 26);
-  const SolidColumns columns(part, f);
   std::size_t layers = 0;
   const SupportCone support{1.5, 0.05};
-  const double area = planar_unsupported_area(columns, f, 12, kLayer, support, layers);
+  const double area = planar_unsupported_area(part, 0.1, kLayer, support, layers);
   // The support region from the cap's first layer's top reaches the stem's top within this
   // (Eq. 1's overhang τ·tan(acos(1 / HT)), the tolerance included: its radius times the
-  // half-angle's sine); the stem's column cells blur its rim by half a voxel, well inside the
-  // 5 % allowed.
+  // half-angle's sine); the 0.1 mm column cells blur the stem's rim by at most 0.05 mm, about
+  // 2.5 % of the ring's area.
   const double reach = (1.5 * kLayer + support.tolerance) * std::sqrt(1 - 1 / 2.25);
   const double expected = kPi * (100 - (5 + reach) * (5 + reach));
   EXPECT_EQ(layers, 24u);
-  EXPECT_NEAR(area, expected, 0.05 * expected);
+  EXPECT_NEAR(area, expected, 0.03 * expected);
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <sstream>
 
 #include "bead_support.h"
@@ -197,11 +198,16 @@ double enclosed_volume(const TriangleMesh& s) {
   return v / 6;
 }
 
-double planar_unsupported_area(const SolidColumns& columns, const GridFrame& f, double height, double layer,
-                               const SupportCone& support, std::size_t& layers) {
-  layers = static_cast<std::size_t>(std::ceil(height / layer - 1e-9));
+double planar_unsupported_area(const TriangleMesh& part, double cell, double layer, const SupportCone& support,
+                               std::size_t& layers) {
+  const Eigen::Vector3d lo = part.V.colwise().minCoeff().transpose(), hi = part.V.colwise().maxCoeff().transpose();
+  layers = static_cast<std::size_t>(std::ceil(hi.z() / layer - 1e-9));
+  // The columns of the planar layers: cells of their own size, finer than the voxel, since
+  // their staircase is the baseline's only error.
+  const GridFrame f = frame_around({lo.x(), lo.y(), 0}, {hi.x(), hi.y(), 0}, cell, 2, std::numeric_limits<std::size_t>::max());
+  const SolidColumns columns(part, f);
   // Layer k fills the columns inside the part at its mid-height, between k·τ0 and (k + 1)·τ0;
-  // a column cell of it is a box of one voxel square by τ0.
+  // a column cell of it is a box of one cell square by τ0.
   const std::size_t nc = std::size_t(f.dims[0]) * f.dims[1];
   std::vector<unsigned char> below(nc, 0), here(nc, 0), unsupported(nc, 0);
   const double reach = (support.ht * layer + support.tolerance) * std::sqrt(1 - 1 / (support.ht * support.ht));  // widest
@@ -257,8 +263,7 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
   const SupportCone support{o.ht_threshold, o.support_tolerance};
   // The planar baseline first: its grid is freed before the plan's is made.
   if (o.planar_layer > 0)
-    r.planar_unsupported_area = planar_unsupported_area(columns, frame, part.V.col(2).maxCoeff(), o.planar_layer,
-                                                        support, r.planar_layers);
+    r.planar_unsupported_area = planar_unsupported_area(part, o.planar_cell, o.planar_layer, support, r.planar_layers);
   const MinPyramid printed(frame, rasterize_beads(plan, frame, o.sampling.bead_width));
 
   {  // Coverage.

@@ -54,6 +54,7 @@ struct VerifyOptions {
   double ht_threshold = 1.5;        // Eq. 1
   double support_tolerance = 0.05;  // mm the support cone reaches deeper than the bead is thick (SupportCone)
   double planar_layer = 0.5;        // τ0 of the planar baseline, mm; 0: none
+  double planar_cell = 0.1;         // the planar baseline's column cells, mm
   HeadCone head;
   double collision_tolerance = 0.25;  // mm the head cone is shrunk by: contact closer than this is not a collision
   VerifyThresholds thresholds;
@@ -116,10 +117,13 @@ struct SupportCone {
 };
 
 // The unsupported area (mm²) of planar layers of thickness `layer` with a vertical nozzle, by
-// the same test as a plan's beads: each footprint point of a layer, at the frame's column
-// centres on the layer's top, its support cone against the boxes of the layer below (one box
-// per column cell of that layer's cross-section). Also returns the number of layers.
-double planar_unsupported_area(const SolidColumns& columns, const GridFrame& frame, double height, double layer,
-                               const SupportCone& support, std::size_t& layers);
+// the same test as a plan's beads: each footprint point of a layer, at the column cells'
+// centres on the layer's top, its support region against the boxes of the layer below (one box
+// per column cell of that layer's cross-section at its mid-height, as a planar slicer prints
+// it). Also returns the number of layers.
+// @param part  closed, outward-oriented, mm (the base plane z = 0)
+// @param cell  the column cells' edge, mm
+double planar_unsupported_area(const TriangleMesh& part, double cell, double layer, const SupportCone& support,
+                               std::size_t& layers);
 
 }  // namespace isolayer::verify

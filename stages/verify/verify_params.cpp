@@ -17,6 +17,7 @@ std::vector<ParamSpec> param_specs() {
       number_param("support_tolerance_mm", 0.05, 0, 10, "mm",
                    "a bead edge's support region (within HT·τ of it and HT's half-angle of the axis) reaches this much farther"),
       bool_param("planar_baseline", true, "also measure the unsupported area of planar layers of process.tau0_mm (the comparison)"),
+      number_param("planar_cell_mm", 0.1, 0, 10, "mm", "column cells of the planar baseline's layers", true),
       number_param("head_tip_radius_mm", 0.5, 0, 100, "mm", "radius of the nozzle cone at the tip"),
       number_param("head_half_angle_deg", 30, 0, 89, "deg", "half-angle of the nozzle cone", true),
       number_param("head_length_mm", 10, 0, 1000, "mm", "length of the nozzle cone along the axis"),
@@ -49,6 +50,7 @@ VerifyOptions options_from(const Params& p, const Params& process) {
   o.ht_threshold = process.number("ht_threshold");
   o.support_tolerance = p.number("support_tolerance_mm");
   o.planar_layer = p.boolean("planar_baseline") ? process.number("tau0_mm") : 0;
+  o.planar_cell = p.number("planar_cell_mm");
   o.head.tip_radius = p.number("head_tip_radius_mm");
   o.head.half_angle = p.number("head_half_angle_deg") * std::numbers::pi / 180;
   o.head.length = p.number("head_length_mm");
