@@ -129,15 +129,17 @@ TEST(VolumeField, DecompositionOfACylinderIsEvenLayersAtTheInterval) {
   EXPECT_EQ(d.intersections, 0u);
   for (const auto& l : d.levels) EXPECT_EQ(l.rectifications, 0);
   for (const auto& p : d.patches) {
-    // Flat, oriented up, 0.5 thick (the last one a hair below the top). Measured: the five
-    // lowest levels bend by up to 0.13 mm at the wall (not understood yet; the field itself is
-    // exact there, see InACylinderItIsTheHeight), the others by less than 0.02 mm.
-    const double flat = p.delta < 3 ? 0.15 : 0.02;
-    EXPECT_LT(p.mesh.V.col(2).maxCoeff() - p.mesh.V.col(2).minCoeff(), flat) << "level " << p.delta;
-    EXPECT_GT(face_normals(p.mesh).col(2).minCoeff(), p.delta < 3 ? 0.95 : 0.99);
-    EXPECT_NEAR(p.thickness.minCoeff(), 0.5, p.delta < 3 ? 0.15 : 0.03);
-    EXPECT_NEAR(p.thickness.maxCoeff(), 0.5, p.delta < 3 ? 0.15 : 0.03);
-    EXPECT_NEAR(p.mesh.V.leftCols(2).rowwise().norm().maxCoeff(), 8.0, 0.05);
+    // Flat, oriented up, 0.5 thick (the last one a hair below the top), out to the wall. The
+    // lowest levels bent by up to 0.13 mm at the wall while the field outside the part was
+    // extrapolated node from node (its errors compounding); continued along the inside
+    // gradient it is exact for u = z. The last level, 0.015 mm below the top, ends 0.1 mm
+    // short of the rim: the trilinear signed distance rounds the sharp rim edge.
+    const bool last = p.delta > 9.9;
+    EXPECT_LT(p.mesh.V.col(2).maxCoeff() - p.mesh.V.col(2).minCoeff(), 1e-3) << "level " << p.delta;
+    EXPECT_GT(face_normals(p.mesh).col(2).minCoeff(), 0.9999);
+    EXPECT_NEAR(p.thickness.minCoeff(), last ? 0.485 : 0.5, 1e-3);
+    EXPECT_NEAR(p.thickness.maxCoeff(), last ? 0.485 : 0.5, 1e-3);
+    EXPECT_NEAR(p.mesh.V.leftCols(2).rowwise().norm().maxCoeff(), 8.0, last ? 0.12 : 0.01);
   }
 }
 

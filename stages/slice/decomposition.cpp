@@ -421,8 +421,13 @@ Decomposition decompose_volume(const field::FieldResult& field, const harmonic::
                                const DecompositionOptions& o) {
   Decomposition d;
   d.method = LayerMethod::Volume;
-  const VolumeField vf = solve_volume_field(field.mesh, field.base.z, o.volume);
-  const LevelCubes cubes(vf);
+  // Levels are extracted on every stride-th node, about the layer edge apart (volume_layers.h),
+  // so the field must reach a coarse cube's diagonal beyond the part's surface.
+  const int stride = std::max(1, static_cast<int>(std::floor(o.fill.target_edge / o.volume.voxel + 1e-9)));
+  VolumeFieldOptions vo = o.volume;
+  vo.outside_band = std::max(vo.outside_band, static_cast<int>(std::ceil(std::sqrt(3.0) * stride)) + 1);
+  const VolumeField vf = solve_volume_field(field.mesh, field.base.z, vo);
+  const LevelCubes cubes(vf, stride);
   // The field at the part's vertices (half of their grid corners lie outside, in the band).
   Eigen::VectorXd at_vertex(field.mesh.V.rows());
   tbb::parallel_for(Eigen::Index{0}, at_vertex.size(),

@@ -17,8 +17,10 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-// The part's signed distance at every node (OpenVDB: exact within the outer band, the whole
-// interior filled with its distances, background beyond the band).
+// The part's signed distance at every node (OpenVDB): exact within `band` + 1 voxels of the
+// surface on either side, beyond it ±(band + 1) voxels with the sign of the side (OpenVDB
+// fills the inside by its sign flood). Only the sign is used deeper inside: exact distances
+// throughout the interior cost a fifth of the bunny's volume slice.
 void signed_distance(const TriangleMesh& part, VolumeField& g, int band) {
   openvdb::initialize();
   auto xform = openvdb::math::Transform::createLinearTransform(g.h);
@@ -31,7 +33,7 @@ void signed_distance(const TriangleMesh& part, VolumeField& g, int band) {
     triangles[std::size_t(f)] = openvdb::Vec3I(unsigned(part.F(f, 0)), unsigned(part.F(f, 1)), unsigned(part.F(f, 2)));
   const std::vector<openvdb::Vec4I> quads;
   const auto grid = openvdb::tools::meshToSignedDistanceField<openvdb::FloatGrid>(
-      *xform, points, triangles, quads, float(band + 1), std::numeric_limits<float>::max());
+      *xform, points, triangles, quads, float(band + 1), float(band + 1));
   g.sdf.assign(static_cast<std::size_t>(g.nx * g.ny * g.nz), kInf);
   tbb::parallel_for(std::int64_t{0}, g.nz, [&](std::int64_t k) {
     auto acc = grid->getConstAccessor();
@@ -55,43 +57,80 @@ double upwind(std::array<double, 3> a, double h) {
 }
 
 
-// Extends u to the nodes outside the part within `band` of its surface, nearest the surface
-// first (ties by node index), each by linear extrapolation of the known values along the grid
-// axes towards it (2 u(n) - u(n'), n the known neighbour and n' the node beyond it; u(n) where
-// n' is unknown), averaged over the axes. Inside values are never changed, and the extension
-// continues the inside field's gradient: a distance computed through the band instead would
-// run along the outside of the part (under a cap, from the stem) and bend the level sets where
-// they meet the surface.
-void extend_outside(VolumeField& g, std::vector<std::uint8_t>& known, float band) {
-  std::vector<std::pair<float, std::int64_t>> order;
-  for (std::size_t v = 0; v < g.sdf.size(); ++v)
-    if (g.sdf[v] >= 0 && g.sdf[v] <= band) order.emplace_back(g.sdf[v], std::int64_t(v));
-  std::sort(order.begin(), order.end());
-  const std::int64_t stride[3] = {1, g.nx, g.nx * g.ny};
-  const std::int64_t size[3] = {g.nx, g.ny, g.nz};
-  for (const auto& [sdf, v] : order) {
-    double sum = 0;
-    int count = 0;
-    for (int axis = 0; axis < 3; ++axis) {
-      const std::int64_t c = (v / stride[axis]) % size[axis];
-      for (int side = -1; side <= 1; side += 2) {
-        if (c + side < 0 || c + side >= size[axis]) continue;
-        const std::size_t w = std::size_t(v + side * stride[axis]);
-        if (!known[w]) continue;
-        const bool beyond = c + 2 * side >= 0 && c + 2 * side < size[axis] && known[std::size_t(v + 2 * side * stride[axis])];
-        sum += beyond ? 2.0 * g.u[w] - g.u[std::size_t(v + 2 * side * stride[axis])] : double(g.u[w]);
-        ++count;
-      }
-    }
-    if (count == 0) continue;
-    g.u[std::size_t(v)] = float(sum / count);
-    known[std::size_t(v)] = 1;
+// The trilinear interpolant of `values` at p and its gradient, from the cell holding p; false
+// where p is off the grid or a corner of the cell is not known.
+bool trilinear(const VolumeField& g, const std::vector<float>& values, const Eigen::Vector3d& p, double& value,
+               Eigen::Vector3d& grad) {
+  const Eigen::Vector3d x = (p - g.origin) / g.h;
+  const Eigen::Vector3d c = x.array().floor();
+  if (c.x() < 0 || c.y() < 0 || c.z() < 0 || c.x() >= double(g.nx - 1) || c.y() >= double(g.ny - 1) || c.z() >= double(g.nz - 1))
+    return false;
+  const Eigen::Vector3d t = x - c;
+  value = 0, grad.setZero();
+  for (int corner = 0; corner < 8; ++corner) {
+    const int d[3] = {corner & 1, (corner >> 1) & 1, (corner >> 2) & 1};
+    const float f = values[std::size_t(g.index(std::int64_t(c.x()) + d[0], std::int64_t(c.y()) + d[1], std::int64_t(c.z()) + d[2]))];
+    if (!std::isfinite(f)) return false;
+    double w[3], dw[3];  // per axis: the weight and its derivative
+    for (int a = 0; a < 3; ++a) w[a] = d[a] ? t[a] : 1 - t[a], dw[a] = (d[a] ? 1.0 : -1.0) / g.h;
+    value += w[0] * w[1] * w[2] * f;
+    grad += f * Eigen::Vector3d(dw[0] * w[1] * w[2], w[0] * dw[1] * w[2], w[0] * w[1] * dw[2]);
   }
+  return true;
+}
+
+// The inside field linearized near q: from the cell holding q if its corners are all known,
+// else from the nearest such cell within two cells of it (by the distance from q to the cell,
+// ties by position in the scan), at that cell's point closest to q. False where there is none.
+bool linearized_near(const VolumeField& g, const Eigen::Vector3d& q, Eigen::Vector3d& at, double& value, Eigen::Vector3d& grad) {
+  if (trilinear(g, g.u, q, value, grad)) return at = q, true;
+  const Eigen::Vector3d c = ((q - g.origin) / g.h).array().floor();
+  double best = std::numeric_limits<double>::infinity();
+  for (int dz = -2; dz <= 2; ++dz)
+    for (int dy = -2; dy <= 2; ++dy)
+      for (int dx = -2; dx <= 2; ++dx) {
+        const Eigen::Vector3d lo = g.origin + g.h * (c + Eigen::Vector3d(dx, dy, dz));
+        // A point of the cell a hair inside it, so that floor() finds this cell.
+        const Eigen::Vector3d x = q.array().max(lo.array() + 1e-6 * g.h).min(lo.array() + (1 - 1e-6) * g.h).matrix();
+        const double d = (x - q).squaredNorm();
+        double v;
+        Eigen::Vector3d dv;
+        if (d < best && trilinear(g, g.u, x, v, dv)) best = d, at = x, value = v, grad = dv;
+      }
+  return std::isfinite(best);
+}
+
+// Extends u to the nodes outside the part within `band` of its surface, each independently
+// from the inside field alone (computed before, so the order does not matter): from the node
+// p, its closest surface point c = p - sdf ∇sdf, the point q 1.5 voxels inside along the
+// normal, and u(p) = u(q) + ∇u(q) · (p - q), the inside field continued linearly along its own
+// gradient (exact for a linear field; q moves to the nearest cell whose corners are all
+// inside where q's is not, by an edge). Inside values are never changed. A distance computed
+// through the band instead would run along the outside of the part (under a cap, from the
+// stem) and bend the level sets where they meet the surface; and extrapolating node by node
+// from nodes extrapolated before compounds the errors (40 mm off at 7 voxels out in a
+// cylinder, where u = z exactly), which bends a level's chord from an inside vertex to one
+// outside before it is clipped.
+void extend_outside(VolumeField& g, float band) {
+  std::vector<std::int64_t> outside;
+  for (std::size_t v = 0; v < g.sdf.size(); ++v)
+    if (g.sdf[v] >= 0 && g.sdf[v] <= band) outside.push_back(std::int64_t(v));
+  std::vector<float> value(outside.size(), kInf);
+  tbb::parallel_for(std::size_t{0}, outside.size(), [&](std::size_t n) {
+    const std::int64_t v = outside[n];
+    const Eigen::Vector3d p = g.position(v % g.nx, (v / g.nx) % g.ny, v / (g.nx * g.ny));
+    double s, uq;
+    Eigen::Vector3d normal, du, q;
+    if (!trilinear(g, g.sdf, p, s, normal) || !(normal.norm() > 0)) return;
+    if (!linearized_near(g, p - (double(g.sdf[std::size_t(v)]) + 1.5 * g.h) * normal.normalized(), q, uq, du)) return;
+    value[n] = float(uq + du.dot(p - q));
+  });
+  for (std::size_t n = 0; n < outside.size(); ++n) g.u[std::size_t(outside[n])] = value[n];
 }
 
 }  // namespace
 
-double VolumeField::sample(const Eigen::Vector3d& p) const {
+double VolumeField::interpolate(const std::vector<float>& values, const Eigen::Vector3d& p) const {
   const Eigen::Vector3d x = (p - origin) / h;
   const Eigen::Vector3d c = x.array().floor();
   if (c.x() < 0 || c.y() < 0 || c.z() < 0 || c.x() >= double(nx - 1) || c.y() >= double(ny - 1) || c.z() >= double(nz - 1))
@@ -100,7 +139,7 @@ double VolumeField::sample(const Eigen::Vector3d& p) const {
   double sum = 0, weight = 0;
   for (int corner = 0; corner < 8; ++corner) {
     const int dx = corner & 1, dy = (corner >> 1) & 1, dz = (corner >> 2) & 1;
-    const float value = u[std::size_t(index(std::int64_t(c.x()) + dx, std::int64_t(c.y()) + dy, std::int64_t(c.z()) + dz))];
+    const float value = values[std::size_t(index(std::int64_t(c.x()) + dx, std::int64_t(c.y()) + dy, std::int64_t(c.z()) + dz))];
     if (!std::isfinite(value)) continue;
     const double w = (dx ? t.x() : 1 - t.x()) * (dy ? t.y() : 1 - t.y()) * (dz ? t.z() : 1 - t.z());
     sum += w * value, weight += w;
@@ -180,7 +219,7 @@ VolumeField solve_volume_field(const TriangleMesh& part, double base_z, const Vo
     relax_neighbours(v);
   }
   for (std::size_t v = 0; v < n; ++v) g.unreached_nodes += inside[v] && !known[v];
-  extend_outside(g, known, float(o.outside_band * g.h));
+  extend_outside(g, float(o.outside_band * g.h));
   return g;
 }
 

@@ -30,7 +30,7 @@ struct VolumeField {
   double h = 0;
   std::int64_t nx = 0, ny = 0, nz = 0;
   std::vector<float> u;    // per node: geodesic distance from the base (mm); +inf where not reached or not computed
-  std::vector<float> sdf;  // per node: signed distance to the part's surface (mm), negative inside
+  std::vector<float> sdf;  // per node: signed distance to the part's surface (mm), negative inside; exact within outside_band + 1 voxels, ±(outside_band + 1) voxels beyond
   std::size_t inside_nodes = 0, seed_nodes = 0;
   std::size_t unreached_nodes = 0;  // interior nodes no path inside the grid reaches (necks thinner than a voxel)
 
@@ -40,7 +40,12 @@ struct VolumeField {
   }
   // Trilinear interpolation of u at p over the corners where it is known (weights of the
   // others dropped); +inf where no corner is known or p lies off the grid.
-  double sample(const Eigen::Vector3d& p) const;
+  double sample(const Eigen::Vector3d& p) const { return interpolate(u, p); }
+  // Trilinear interpolation of the signed distance at p (+inf off the grid).
+  double sample_sdf(const Eigen::Vector3d& p) const { return interpolate(sdf, p); }
+
+ private:
+  double interpolate(const std::vector<float>& values, const Eigen::Vector3d& p) const;
 };
 
 // @param part the solid: closed, outward oriented (mm)

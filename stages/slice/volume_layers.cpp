@@ -26,6 +26,30 @@ double crossing_parameter(double a, double b, double level) {
   return std::clamp((level - a) / (b - a), 1e-4, 1 - 1e-4);
 }
 
+// Where the part's surface crosses the segment p0-p1 whose ends have the signed distances s0
+// and s1 (of opposite signs): regula falsi (Illinois) on the trilinear signed distance along
+// it, from the linear guess, so that a layer's boundary lies on the surface although the
+// segment is longer than a voxel; kept off the ends as crossing_parameter does.
+double surface_crossing(const VolumeField& g, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double s0, double s1) {
+  double t0 = 0, t1 = 1, f0 = s0, f1 = s1;
+  int side = 0;
+  for (int iteration = 0; iteration < 8 && f0 != f1; ++iteration) {
+    const double t = (t0 * f1 - t1 * f0) / (f1 - f0);
+    const double f = g.sample_sdf(p0 + t * (p1 - p0));
+    if (!std::isfinite(f)) break;
+    if ((f <= 0) == (f0 <= 0)) {
+      t0 = t, f0 = f;
+      if (side == -1) f1 *= 0.5;
+      side = -1;
+    } else {
+      t1 = t, f1 = f;
+      if (side == 1) f0 *= 0.5;
+      side = 1;
+    }
+  }
+  return std::clamp(f0 == f1 ? 0.5 * (t0 + t1) : (t0 * f1 - t1 * f0) / (f1 - f0), 1e-4, 1 - 1e-4);
+}
+
 struct PairHash {
   std::size_t operator()(const std::pair<std::int64_t, std::int64_t>& p) const {
     return std::hash<std::int64_t>()(p.first * 0x9E3779B97F4A7C15LL ^ p.second);
@@ -97,8 +121,9 @@ TriangleMesh submesh(const Eigen::Ref<const Vertices>& V, const std::vector<std:
 
 }  // namespace
 
-LevelCubes::LevelCubes(const VolumeField& g) : field_(g), bucket_(g.h) {
-  const std::int64_t cx = g.nx - 1, cy = g.ny - 1, cz = g.nz - 1;
+LevelCubes::LevelCubes(const VolumeField& g, int stride) : field_(g), stride_(std::max(1, stride)), bucket_(g.h * stride_) {
+  const std::int64_t s = stride_;
+  const std::int64_t cx = (g.nx - 1) / s, cy = (g.ny - 1) / s, cz = (g.nz - 1) / s;
   std::vector<std::pair<std::int64_t, std::int64_t>> spans;  // per kept cube: bucket range
   std::vector<std::int64_t> ids;
   std::int64_t buckets = 0;
@@ -108,7 +133,7 @@ LevelCubes::LevelCubes(const VolumeField& g) : field_(g), bucket_(g.h) {
         float lo = std::numeric_limits<float>::infinity(), hi = -lo;
         bool known = true;
         for (int c = 0; c < 8 && known; ++c) {
-          const float v = g.u[std::size_t(g.index(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1)))];
+          const float v = g.u[std::size_t(g.index(s * (i + (c & 1)), s * (j + (c >> 1 & 1)), s * (k + (c >> 2 & 1))))];
           known = std::isfinite(v);
           lo = std::min(lo, v), hi = std::max(hi, v);
         }
@@ -117,7 +142,7 @@ LevelCubes::LevelCubes(const VolumeField& g) : field_(g), bucket_(g.h) {
         const std::int64_t b0 = std::max<std::int64_t>(0, std::int64_t(std::floor(lo / bucket_)));
         const std::int64_t b1 = std::max<std::int64_t>(0, std::int64_t(std::floor(hi / bucket_)));
         spans.emplace_back(b0, b1);
-        ids.push_back(g.index(i, j, k));
+        ids.push_back(g.index(s * i, s * j, s * k));
         buckets = std::max(buckets, b1 + 1);
       }
   offsets_.assign(std::size_t(buckets + 1), 0);
@@ -137,11 +162,12 @@ std::vector<std::int64_t> LevelCubes::crossing(double delta) const {
   const std::int64_t b = std::int64_t(std::floor(delta / bucket_));
   if (b < 0 || b + 1 >= std::int64_t(offsets_.size())) return out;
   const VolumeField& g = field_;
+  const std::int64_t s = stride_;
   for (std::int64_t c = offsets_[std::size_t(b)]; c < offsets_[std::size_t(b + 1)]; ++c) {
     const std::int64_t base = cubes_[std::size_t(c)];
     bool below = false, above = false;
     for (int k = 0; k < 8; ++k) {
-      const float v = g.u[std::size_t(base + (k & 1) + g.nx * ((k >> 1 & 1) + g.ny * (k >> 2 & 1)))];
+      const float v = g.u[std::size_t(base + s * ((k & 1) + g.nx * ((k >> 1 & 1) + g.ny * (k >> 2 & 1))))];
       (v < delta ? below : above) = true;
     }
     if (below && above) out.push_back(base);
@@ -151,27 +177,39 @@ std::vector<std::int64_t> LevelCubes::crossing(double delta) const {
 
 TriangleMesh clipped_level_set(const LevelCubes& cubes, double delta) {
   const VolumeField& g = cubes.field();
-  // Marching tetrahedra: vertices on grid edges, triangles oriented up the field.
+  const std::int64_t s = cubes.stride();
+  auto position = [&](std::int64_t v) { return g.position(v % g.nx, (v / g.nx) % g.ny, v / (g.nx * g.ny)); };
+  // The level's point on the voxel tetrahedron edge from node `lo` (below δ) to `hi`, and the
+  // signed distance there.
+  auto on_edge = [&](std::int64_t lo, std::int64_t hi) {
+    const double t = crossing_parameter(g.u[std::size_t(lo)], g.u[std::size_t(hi)], delta);
+    return std::pair{Eigen::Vector3d(position(lo) + t * (position(hi) - position(lo))),
+                     double(g.sdf[std::size_t(lo)]) + t * (double(g.sdf[std::size_t(hi)]) - double(g.sdf[std::size_t(lo)]))};
+  };
+  // The level's point on a coarse tetrahedron edge: the first crossing of the voxels' piecewise-
+  // linear field from the lower-numbered end, over the stride's nodes along it (all known but
+  // where the band ends inside the cube: then the coarse ends' linear interpolant).
+  auto on_coarse_edge = [&](std::int64_t a, std::int64_t b) {
+    const std::int64_t lo = std::min(a, b), d = (std::max(a, b) - lo) / s;
+    for (std::int64_t k = 0; k < s; ++k) {
+      const std::int64_t p = lo + k * d, q = p + d;
+      const float up = g.u[std::size_t(p)], uq = g.u[std::size_t(q)];
+      if (!std::isfinite(up) || !std::isfinite(uq)) break;
+      if ((up < delta) != (uq < delta)) return up < delta ? on_edge(p, q) : on_edge(q, p);
+    }
+    return g.u[std::size_t(a)] < delta ? on_edge(a, b) : on_edge(b, a);
+  };
+  // Marching tetrahedra: vertices on the coarse tetrahedra's edges, triangles oriented up the field.
   EdgeVertices iso;
   std::vector<std::array<int, 3>> triangles;
   for (const std::int64_t base : cubes.crossing(delta)) {
-    const std::int64_t i0 = base % g.nx, j0 = (base / g.nx) % g.ny, k0 = base / (g.nx * g.ny);
     std::array<std::int64_t, 8> node;
-    for (int c = 0; c < 8; ++c) node[std::size_t(c)] = g.index(i0 + (c & 1), j0 + (c >> 1 & 1), k0 + (c >> 2 & 1));
-    auto position = [&](std::int64_t v) {
-      return g.position(v % g.nx, (v / g.nx) % g.ny, v / (g.nx * g.ny));
-    };
+    for (int c = 0; c < 8; ++c) node[std::size_t(c)] = base + s * ((c & 1) + g.nx * ((c >> 1 & 1) + g.ny * (c >> 2 & 1)));
     for (const auto& tet : kTetrahedra) {
       std::vector<std::int64_t> below, above;
       for (int c : tet) (g.u[std::size_t(node[std::size_t(c)])] < delta ? below : above).push_back(node[std::size_t(c)]);
       if (below.empty() || above.empty()) continue;
-      auto cut = [&](std::int64_t a, std::int64_t b) {
-        return iso.get(a, b, [&] {
-          const double t = crossing_parameter(g.u[std::size_t(a)], g.u[std::size_t(b)], delta);
-          return std::pair{Eigen::Vector3d(position(a) + t * (position(b) - position(a))),
-                           double(g.sdf[std::size_t(a)]) + t * (double(g.sdf[std::size_t(b)]) - double(g.sdf[std::size_t(a)]))};
-        });
-      };
+      auto cut = [&](std::int64_t a, std::int64_t b) { return iso.get(a, b, [&] { return on_coarse_edge(a, b); }); };
       std::vector<int> polygon;
       if (below.size() == 1)
         polygon = {cut(below[0], above[0]), cut(below[0], above[1]), cut(below[0], above[2])};
@@ -191,8 +229,8 @@ TriangleMesh clipped_level_set(const LevelCubes& cubes, double delta) {
       }
     }
   }
-  // Clip to the part (signed distance <= 0), each triangle against the plane of its
-  // interpolated signed distance; vertices are the iso vertices kept and one per edge cut.
+  // Clip to the part (signed distance <= 0), each triangle where the signed distance changes
+  // sign along its edges; vertices are the iso vertices kept and one per edge cut.
   const std::int64_t n_iso = std::int64_t(iso.position.size());
   EdgeVertices cuts;
   std::vector<int> kept_iso(iso.position.size(), -1);
@@ -215,11 +253,11 @@ TriangleMesh clipped_level_set(const LevelCubes& cubes, double delta) {
       if (sa <= 0) polygon.push_back(keep_iso(a));
       if ((sa <= 0) != (sb <= 0)) {
         const int c = cuts.get(n_iso + a, n_iso + b, [&] {
-          // The parameter from the edge's lower-numbered end, so both faces agree.
+          // From the edge's lower-numbered end, so both faces agree.
           const int lo = std::min(a, b), hi = std::max(a, b);
-          const double s0 = iso.sdf[std::size_t(lo)], s1 = iso.sdf[std::size_t(hi)];
-          const double u = crossing_parameter(s0, s1, 0.0);
-          return std::pair{Eigen::Vector3d(iso.position[std::size_t(lo)] + u * (iso.position[std::size_t(hi)] - iso.position[std::size_t(lo)])), 0.0};
+          const Eigen::Vector3d p0 = iso.position[std::size_t(lo)], p1 = iso.position[std::size_t(hi)];
+          const double u = surface_crossing(g, p0, p1, iso.sdf[std::size_t(lo)], iso.sdf[std::size_t(hi)]);
+          return std::pair{Eigen::Vector3d(p0 + u * (p1 - p0)), 0.0};
         });
         if (std::size_t(c) >= cut_index.size()) {
           cut_index.push_back(int(out_points.size()));

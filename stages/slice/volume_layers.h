@@ -3,14 +3,21 @@
 // distance (volume_field.h), clipped to the part and split into its connected patches,
 // remeshed to the layer edge length.
 //
-// Extraction is marching tetrahedra over the grid's cubes (each cube cut into the six
-// tetrahedra around its main diagonal, the same in every cube, so neighbouring cubes agree on
-// their shared faces and the surface is closed wherever the field is known); the field is
-// linear in each tetrahedron, so a level's vertices lie on the grid edges it crosses. The part's
-// signed distance is interpolated along the same edges, and each triangle is cut where it
-// changes sign (linearly along the triangle's edges), keeping the part inside the solid: the
-// layer's boundary lies on the part's surface to interpolation accuracy. Faces are oriented
-// so that their normals point up the field (towards what is not yet printed).
+// Extraction is marching tetrahedra over the cubes of a lattice of every `stride`-th grid node
+// (each cube cut into the six tetrahedra around its main diagonal, the same in every cube, so
+// neighbouring cubes agree on their shared faces and the surface is closed wherever the field
+// is known). The field is the grid's piecewise-linear interpolant over the same six tetrahedra
+// of every voxel; a coarse cube's tetrahedra are the voxels' scaled by `stride`, so each of
+// their edges runs along voxel tetrahedron edges through grid nodes, and a level's vertex on
+// it is placed where the piecewise-linear field crosses δ (the first crossing from the edge's
+// lower-numbered end): on the fine level set, whatever the stride. A stride of about the layer
+// edge length over the voxel extracts the layer at the size it is remeshed to, instead of
+// voxel-sized triangles that the remesher would collapse (on the bunny: 9 times fewer
+// triangles and 0.6 s per level less). The part's signed distance is interpolated at the
+// vertices the same way, and each triangle is cut where it changes sign, the cut refined on
+// the trilinear signed distance along the triangle's edge, keeping the part inside the solid:
+// the layer's boundary lies on the part's surface to interpolation accuracy. Faces are
+// oriented so that their normals point up the field (towards what is not yet printed).
 #include <cstdint>
 #include <vector>
 
@@ -23,15 +30,19 @@ namespace isolayer::slice {
 // visits only the cubes it crosses.
 class LevelCubes {
  public:
-  explicit LevelCubes(const VolumeField& field);
+  // @param stride cubes of every stride-th node along each axis (1: the voxels)
+  explicit LevelCubes(const VolumeField& field, int stride = 1);
   const VolumeField& field() const { return field_; }
-  // Cubes whose corner values are all known and span δ (some below, some at or above).
+  int stride() const { return stride_; }
+  // Cubes (by their lowest node) whose corner values are all known and span δ (some below,
+  // some at or above).
   std::vector<std::int64_t> crossing(double delta) const;
   // The largest u over the nodes inside the part.
   double max_inside() const { return max_inside_; }
 
  private:
   const VolumeField& field_;
+  int stride_ = 1;
   double bucket_ = 0;
   std::vector<std::int64_t> offsets_, cubes_;  // CSR: per bucket of width bucket_, the cubes whose range meets it
   double max_inside_ = 0;
