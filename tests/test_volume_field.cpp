@@ -73,13 +73,11 @@ TEST(VolumeField, InASphereCutFlatItIsTheDistanceToTheBaseDisc) {
   // sqrt(z² + max(0, ρ - a)²): flat over the disc, round about its rim (a sphere about the
   // centre as the disc shrinks), as far as the inside reaches.
   const double R = 10, c = 4, a = std::sqrt(R * R - c * c), h = 0.3;
-  const auto g = slice::solve_volume_field(cut_sphere(R, c, 48), 0.0, {h, 3});
-  const double error = max_error(g, [&](const Eigen::Vector3d& p) {
-    return std::hypot(p.z(), std::max(0.0, std::hypot(p.x(), p.y()) - a));
-  }, 0.0);
-  // First-order fast marching overestimates round fronts by up to a voxel and a half
-  // (measured: 0.40 mm at h = 0.3), not within one voxel: a second-order update would be.
-  EXPECT_LT(error, 1.5 * h);
+  const auto exact = [&](const Eigen::Vector3d& p) { return std::hypot(p.z(), std::max(0.0, std::hypot(p.x(), p.y()) - a)); };
+  const double error = max_error(slice::solve_volume_field(cut_sphere(R, c, 48), 0.0, {h, 3}), exact, 0.0);
+  // Measured: 0.25 mm (0.8 voxels) with the second-order update, 0.40 mm (1.3 voxels) with
+  // the first-order one, round the base disc's rim.
+  EXPECT_LT(error, h);
 }
 
 TEST(VolumeField, InAnLShapedPrismItTurnsTheCornerWithinAVoxel) {
@@ -92,8 +90,8 @@ TEST(VolumeField, InAnLShapedPrismItTurnsTheCornerWithinAVoxel) {
   auto exact = [](const Eigen::Vector3d& p) {
     return p.x() <= 10 ? p.z() : 20 + std::hypot(p.x() - 10, p.z() - 20);
   };
-  // Measured: 0.36 mm at h = 0.25, the first-order update round the edge (see above).
-  EXPECT_LT(max_error(g, exact, 0.0), 1.5 * h);
+  // Measured: 0.03 mm at h = 0.25 (the first-order update: 0.36 mm round the edge).
+  EXPECT_LT(max_error(g, exact, 0.0), h);
   // The layers turn the corner: level 25 runs up the leg (z = 25) and then round the edge at
   // radius 5 into the arm, where it is vertical-ish, not flat.
   const slice::LevelCubes cubes(g);
@@ -103,14 +101,39 @@ TEST(VolumeField, InAnLShapedPrismItTurnsTheCornerWithinAVoxel) {
   int in_arm = 0;
   for (Eigen::Index v = 0; v < layer.V.rows(); ++v) {
     const Eigen::Vector3d p = layer.V.row(v).transpose();
-    EXPECT_NEAR(exact(p), 25, 1.5 * h) << p.transpose();
+    EXPECT_NEAR(exact(p), 25, h) << p.transpose();
     if (p.x() > 12) {
       ++in_arm;
-      EXPECT_NEAR(std::hypot(p.x() - 10, p.z() - 20), 5, 1.5 * h);
+      EXPECT_NEAR(std::hypot(p.x() - 10, p.z() - 20), 5, h);
     }
   }
   EXPECT_GT(in_arm, 100);
   EXPECT_GT(layer.V.col(0).maxCoeff(), 14.5);  // reaches x = 15 at the arm's floor
+}
+
+TEST(VolumeField, InAZigZagPrismItMatchesTheExactGeodesicWithinAVoxel) {
+  // A polygon in the x-z plane extruded along y: a leg x in [0, 10] up from the base to
+  // z = 20, an arm z in [20, 30] across to x = 30, a second leg x in [20, 30] up to z = 50.
+  // The exact geodesic distance from the base is the shortest path in the polygon: straight up
+  // over the first leg; past the reflex edge (10, 20) that edge's distance 20 plus the straight
+  // line from it, as long as that line passes the second reflex edge (20, 30) below it;
+  // beyond, round that edge too (20 + √200 + the line from it).
+  const TriangleMesh part = test::mesh_union(test::mesh_union(test::box(0, 0, 0, 10, 10, 25), test::box(0, 0, 20, 30, 10, 30)),
+                                             test::box(20, 0, 25, 30, 10, 50));
+  auto exact = [](const Eigen::Vector3d& p) {
+    const double x = p.x(), z = p.z();
+    if (x <= 10 + 1e-6) return z;  // (nodes on the wall x = 10 lie there within float rounding)
+    const double first = 20 + std::hypot(x - 10, z - 20);
+    if (z <= 30 || 20 + (z - 20) * 10 / (x - 10) <= 30) return first;  // the line passes x = 20 at or below z = 30
+    return 20 + std::sqrt(200.0) + std::hypot(x - 20, z - 30);
+  };
+  for (const double h : {0.25, 0.4}) {
+    const auto g = slice::solve_volume_field(part, 0.0, {h, 3});
+    EXPECT_EQ(g.unreached_nodes, 0u);
+    // Measured: 0.048 mm at h = 0.25, 0.078 mm at h = 0.4 (the first-order update: 0.60 and
+    // 0.86 mm, over two voxels, round the second edge).
+    EXPECT_LT(max_error(g, exact, 0.0), h) << "voxel " << h;
+  }
 }
 
 TEST(VolumeField, DecompositionOfACylinderIsEvenLayersAtTheInterval) {

@@ -43,19 +43,41 @@ void signed_distance(const TriangleMesh& part, VolumeField& g, int band) {
   });
 }
 
-// The first-order upwind solution of |∇u| = 1 at a node from the smallest known neighbour
-// value along each axis (+inf where an axis has none): the largest root of
-// Σ (u - a_i)² = h² over the axes with a_i < u.
-double upwind(std::array<double, 3> a, double h) {
+// One axis's upwind difference at a node, D u ≈ α u - β: first order from the smaller known
+// neighbour a1 (α = 1/h, β = a1/h), or second order where the neighbour beyond it is known
+// and not larger, a2 <= a1 (α = 3/(2h), β = (4 a1 - a2)/(2h): the one-sided three-point
+// difference). t = β/α is the value the axis alone would give minus h / α.
+struct Upwind {
+  double alpha = 0, beta = 0;
+  double t() const { return beta / alpha; }
+};
+
+// The solution of Σ (α_i u - β_i)² = 1 over the axes (Sethian's second-order fast marching,
+// "Level Set Methods and Fast Marching Methods", 1999, ch. 8): axes joined in order of t while
+// the root lies above the next one's t. Where the discriminant is negative (second-order
+// stencils that disagree, where fronts meet) it falls back to the first-order update of the
+// same nearest neighbours, which always has a root.
+double solve_upwind(std::vector<Upwind> axes, double h, const std::array<double, 3>& first) {
+  std::sort(axes.begin(), axes.end(), [](const Upwind& x, const Upwind& y) { return x.t() < y.t(); });
+  double A = 0, B = 0, C = -1, u = std::numeric_limits<double>::infinity();
+  for (std::size_t m = 0; m < axes.size(); ++m) {
+    A += axes[m].alpha * axes[m].alpha, B += axes[m].alpha * axes[m].beta, C += axes[m].beta * axes[m].beta;
+    const double disc = B * B - A * C;
+    if (disc < 0) break;
+    u = (B + std::sqrt(disc)) / A;
+    if (m + 1 == axes.size() || u <= axes[m + 1].t()) return u;
+  }
+  // The first-order update (Sethian 1996): the largest root of Σ (u - a_i)² = h² over the
+  // axes with a_i < u.
+  std::array<double, 3> a = first;
   std::sort(a.begin(), a.end());
-  double u = a[0] + h;
+  u = a[0] + h;
   if (u <= a[1]) return u;
   u = 0.5 * (a[0] + a[1] + std::sqrt(2 * h * h - (a[0] - a[1]) * (a[0] - a[1])));
   if (u <= a[2]) return u;
   const double s = a[0] + a[1] + a[2], q = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
   return (s + std::sqrt(std::max(0.0, s * s - 3 * (q - h * h)))) / 3;
 }
-
 
 // The trilinear interpolant of `values` at p and its gradient, from the cell holding p; false
 // where p is off the grid or a corner of the cell is not known.
@@ -180,17 +202,32 @@ VolumeField solve_volume_field(const TriangleMesh& part, double base_z, const Vo
         const std::int64_t w = v + side * stride[axis];
         // Paths stay inside: interior nodes are updated from interior nodes only.
         if (known[std::size_t(w)] || !inside[std::size_t(w)]) continue;
-        std::array<double, 3> a;
+        // Per axis the smaller known neighbour (first order) and, where the node beyond it
+        // on the same side is known too and not larger, the second-order stencil.
+        std::array<double, 3> first;
+        std::vector<Upwind> axes;
         for (int b = 0; b < 3; ++b) {
-          a[std::size_t(b)] = std::numeric_limits<double>::infinity();
+          first[std::size_t(b)] = std::numeric_limits<double>::infinity();
+          int best_side = 0;
           for (int s = -1; s <= 1; s += 2) {
             const std::int64_t cb = coordinate(w, b) + s;
             if (cb < 0 || cb >= size[b]) continue;
             const std::size_t x = std::size_t(w + s * stride[b]);
-            if (known[x]) a[std::size_t(b)] = std::min(a[std::size_t(b)], double(g.u[x]));
+            if (known[x] && double(g.u[x]) < first[std::size_t(b)]) first[std::size_t(b)] = g.u[x], best_side = s;
           }
+          if (best_side == 0) continue;
+          const double a1 = first[std::size_t(b)];
+          Upwind axis{1 / g.h, a1 / g.h};
+          if (o.second_order) {
+            const std::int64_t c2 = coordinate(w, b) + 2 * best_side;
+            if (c2 >= 0 && c2 < size[b]) {
+              const std::size_t x2 = std::size_t(w + 2 * best_side * stride[b]);
+              if (known[x2] && double(g.u[x2]) <= a1) axis = {1.5 / g.h, (4 * a1 - double(g.u[x2])) / (2 * g.h)};
+            }
+          }
+          axes.push_back(axis);
         }
-        const double value = upwind(a, g.h);
+        const double value = solve_upwind(axes, g.h, first);
         if (value < g.u[std::size_t(w)]) {
           g.u[std::size_t(w)] = float(value);
           heap.emplace(double(float(value)), w);

@@ -3,7 +3,10 @@
 // paper's surface field δ* (Eq. 2), whose level sets are the layers. The part's interior is
 // voxelized (OpenVDB's signed distance of the mesh), and the eikonal equation |∇u| = 1 is
 // solved on the interior nodes by fast marching from the base (u = height above the base
-// plane on the lowest interior nodes), with the first-order upwind update (Sethian 1996).
+// plane on the lowest interior nodes), with the second-order upwind update (Sethian 1999:
+// the three-point one-sided difference where two known nodes lie upwind along an axis, else
+// the first-order one): within a voxel of the exact distance round reflex edges and spheres,
+// where the first-order update was up to 1.5 voxels over.
 // Paths never leave the solid: an interior node is only updated from interior nodes. The
 // field is then extended a few voxels outside the part (from inside values, never back into
 // them), so that its level sets reach through the part's surface and can be clipped to it.
@@ -22,6 +25,7 @@ namespace isolayer::slice {
 struct VolumeFieldOptions {
   double voxel = 0.3;    // mm: node spacing h; the default ties it to τ_l
   int outside_band = 3;  // voxels: how far the field is extended outside the part
+  bool second_order = true;  // the second-order update where two upwind nodes are known (else first order only)
 };
 
 // Values on a regular grid of nodes, node (i, j, k) at origin + h (i, j, k).
