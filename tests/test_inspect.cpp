@@ -149,6 +149,12 @@ TEST(InspectArtefact, SliceKeyFiguresAreThoseOfTheReport) {
   shows("ht.curved.fraction_above", report["ht"]["curved"]["fraction_above"]);
   shows("ht.planar.fraction_above", report["ht"]["planar"]["fraction_above"]);
   shows("ht.threshold", report["ht"]["threshold"]);
+  // Which method made the layers: slice.h5's layers_method, in the file's view and the run's.
+  EXPECT_NE(r.out.find("\nlayers      " + report["layers"]["method"].get<std::string>() + " ("), std::string::npos) << r.out;
+  const json dir = inspect_json({run.string()});
+  EXPECT_EQ(stage_entry(dir, "slice")["layers_method"], report["layers"]["method"]);
+  const auto text = test::run_program("isolayer", {"inspect", run.string()});
+  EXPECT_NE(text.out.find("; layers: " + report["layers"]["method"].get<std::string>()), std::string::npos) << text.out;
 }
 
 TEST(InspectArtefact, ACorruptDatasetIsShownNotHidden) {

@@ -125,6 +125,14 @@ std::string stage_state_text(const json& s) {
   return t;
 }
 
+// What slice.h5's layers_method means (slice.layers).
+std::string layers_method_text(const json& method) {
+  const std::string m = method.get<std::string>();
+  if (m == "surface") return "surface (the paper's harmonic layers on the surface field's level loops)";
+  if (m == "volume") return "volume (iso-surfaces of the geodesic distance from the base inside the solid)";
+  return m;
+}
+
 }  // namespace
 
 json inspect_artefact(const std::filesystem::path& file) {
@@ -146,6 +154,7 @@ json inspect_artefact(const std::filesystem::path& file) {
     j["problem"] = "no schema for artefact '" + *artefact + "' in this build";
   }
   root_attributes(r, j);
+  if (const auto method = r.string_attribute("", "layers_method")) j["layers_method"] = *method;
   try {
     j["datasets"] = dataset_entries(r);
   } catch (const InputError& e) {  // a dataset neither float64 nor int64: not written by isolayer
@@ -178,6 +187,10 @@ json inspect_run_dir(const RunOptions& o) {
     e["state"] = !exists ? "missing" : s.stale ? "stale" : "fresh";
     e["reason"] = s.stale ? json(*s.stale) : json(nullptr);
     if (exists) e["bytes"] = std::filesystem::file_size(s.output, ec);
+    if (exists && s.stage == "slice") try {
+        if (const auto method = h5::Reader(s.output).string_attribute("", "layers_method")) e["layers_method"] = *method;
+      } catch (const InputError&) {  // an unreadable file: its state says so
+      }
     // Up to date against its inputs as they are, it still reruns if a stale input changes.
     json waits = json::array();
     for (const auto& in : s.inputs)
@@ -211,6 +224,7 @@ std::string artefact_text(const json& j) {
     << get(h5::kAttrBuild) << ") at " << get(h5::kAttrCreated) << "\n";
   s << "hashes      inputs " << get(h5::kAttrInputsHash) << ", parameters " << get(h5::kAttrParamsHash) << ", content "
     << get(h5::kAttrContentHash) << "\n";
+  if (j.contains("layers_method")) s << "layers      " << layers_method_text(j["layers_method"]) << "\n";
   if (j.contains("report")) {
     s << "\nkey figures\n";
     std::vector<std::pair<std::string, json>> leaves;
@@ -261,7 +275,9 @@ std::string run_dir_text(const json& j) {
     char line[64];
     std::snprintf(line, sizeof line, "  %-10s %-12s ", st["stage"].get<std::string>().c_str(),
                   st["output"].get<std::string>().c_str());
-    s << line << stage_state_text(st) << "\n";
+    s << line << stage_state_text(st);
+    if (st.contains("layers_method")) s << "; layers: " << layers_method_text(st["layers_method"]);
+    s << "\n";
   }
   if (!j["files"].empty()) s << "other files: " << joined(j["files"]) << "\n";
   if (!j["temporaries"].empty()) s << "left by a killed stage (the next run removes them): " << joined(j["temporaries"]) << "\n";
