@@ -389,10 +389,34 @@ Decomposition decompose_planar(const field::FieldResult& field, const harmonic::
 }
 
 
+// The level's pieces on the coarse lattice, and those of the voxels' level set that no
+// coarse piece comes near (within a coarse cube of its box): parts of the level smaller than
+// the coarse cubes, such as the cow's horn tips in its last levels, which the coarse lattice
+// steps over and which would otherwise be left unprinted.
+std::vector<TriangleMesh> level_pieces(const LevelCubes& cubes, const LevelCubes& voxels, double delta) {
+  std::vector<TriangleMesh> pieces = connected_patches(clipped_level_set(cubes, delta));
+  if (cubes.stride() == 1) return pieces;
+  const double reach = cubes.stride() * cubes.field().h;
+  const std::size_t coarse = pieces.size();
+  for (TriangleMesh& fine : connected_patches(clipped_level_set(voxels, delta))) {
+    const Eigen::Vector3d lo = fine.V.colwise().minCoeff().transpose().array() - reach;
+    const Eigen::Vector3d hi = fine.V.colwise().maxCoeff().transpose().array() + reach;
+    bool near = false;
+    for (std::size_t c = 0; c < coarse && !near; ++c)
+      for (Eigen::Index v = 0; v < pieces[c].V.rows() && !near; ++v) {
+        const Eigen::Vector3d x = pieces[c].V.row(v).transpose();
+        near = (x.array() >= lo.array()).all() && (x.array() <= hi.array()).all();
+      }
+    if (!near) pieces.push_back(std::move(fine));
+  }
+  return pieces;
+}
+
 // The layer patches of the volume field's level δ: the level set clipped to the part, split
-// into its connected patches, each remeshed to the layer edge (patches in parallel).
-std::vector<LayerPatch> volume_level(const LevelCubes& cubes, double delta, const DecompositionOptions& o) {
-  const std::vector<TriangleMesh> pieces = connected_patches(clipped_level_set(cubes, delta));
+// into its connected patches (level_pieces), each remeshed to the layer edge (in parallel).
+std::vector<LayerPatch> volume_level(const LevelCubes& cubes, const LevelCubes& voxels, double delta,
+                                     const DecompositionOptions& o) {
+  const std::vector<TriangleMesh> pieces = level_pieces(cubes, voxels, delta);
   std::vector<LayerPatch> out(pieces.size());
   parallel_each(
       out.size(),
@@ -427,7 +451,7 @@ Decomposition decompose_volume(const field::FieldResult& field, const harmonic::
   VolumeFieldOptions vo = o.volume;
   vo.outside_band = std::max(vo.outside_band, static_cast<int>(std::ceil(std::sqrt(3.0) * stride)) + 1);
   const VolumeField vf = solve_volume_field(field.mesh, field.base.z, vo);
-  const LevelCubes cubes(vf, stride);
+  const LevelCubes cubes(vf, stride), voxels(vf, 1);
   // The field at the part's vertices (half of their grid corners lie outside, in the band).
   Eigen::VectorXd at_vertex(field.mesh.V.rows());
   tbb::parallel_for(Eigen::Index{0}, at_vertex.size(),
@@ -450,7 +474,7 @@ Decomposition decompose_volume(const field::FieldResult& field, const harmonic::
     std::vector<LayerPatch> patches;
     bool gave_up = false;
     for (int attempt = 0;; ++attempt) {
-      patches = volume_level(cubes, delta + interval, o);
+      patches = volume_level(cubes, voxels, delta + interval, o);
       measure(patches, printed);
       record.min_thickness = min_thickness(patches);
       if (attempt == 0) record.intersected = record.min_thickness < 0;
