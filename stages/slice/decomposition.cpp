@@ -125,13 +125,6 @@ double min_thickness(const std::vector<LayerPatch>& patches) {
   return m;
 }
 
-double max_thickness(const std::vector<LayerPatch>& patches) {
-  double m = -std::numeric_limits<double>::infinity();
-  for (const auto& p : patches)
-    if (p.thickness.size()) m = std::max(m, p.thickness.maxCoeff());
-  return m;
-}
-
 // Vertices thicker than τ_u whose sub-layer pass points (Fig. 18: q' + (k/n)(q - q'),
 // k = 1 .. n-1) leave the part: their supporting point is across free space (another leg).
 std::size_t passes_outside(const std::vector<LayerPatch>& patches, const harmonic::SolidClipper& solid, double tau_max,
