@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cstdlib>
 #include <ctime>
 #include <map>
@@ -175,10 +177,14 @@ Writer::Writer(std::filesystem::path path, std::string artefact) : impl_(new Imp
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
   // The oldest format that holds what we write, so that every HDF5 reader opens it.
   H5Pset_libver_bounds(fapl, H5F_LIBVER_EARLIEST, H5F_LIBVER_V18);
+  errno = 0;
   impl_->file = H5Fcreate(impl_->temp_path.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
   if (impl_->file < 0) {
+    const int err = errno;
+    // `path` was moved into impl_: name the file from there.
+    const std::string name = impl_->final_path.string();
     delete impl_;
-    throw InputError(path.string() + ": cannot create the output file");
+    throw InputError(name + ": cannot create the output file" + (err ? std::string(" (") + std::strerror(err) + ")" : ""));
   }
   // The root group was created by H5Fcreate with times; rewrite nothing there, but keep
   // attribute order stable by writing them in a fixed order at commit.

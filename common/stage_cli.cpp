@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "error.h"
+#include "folder_lock.h"
 #include "hash.h"
 #include "log.h"
 #include "process_params.h"
@@ -49,6 +50,16 @@ std::string params_help(const StageProgram& program) {
 }
 
 }  // namespace
+
+void check_output_file(const std::filesystem::path& output) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(output, ec))
+    throw InputError(output.string() + ": is a directory (-o names the output file)");
+  const auto dir = output.has_parent_path() ? output.parent_path() : std::filesystem::path(".");
+  if (!std::filesystem::exists(dir, ec)) throw InputError(dir.string() + ": no such folder (for the output " + output.string() + ")");
+  if (!std::filesystem::is_directory(dir, ec))
+    throw InputError(dir.string() + ": is not a folder (for the output " + output.string() + ")");
+}
 
 int stage_main(int argc, char** argv, const StageProgram& program) {
   set_log_prefix("isolayer-" + program.name);
@@ -97,6 +108,11 @@ int stage_main(int argc, char** argv, const StageProgram& program) {
       throw InputError("usage: isolayer-" + program.name + " " + input_names + " -o OUTPUT (see --help)");
     for (const auto& i : inputs) ctx.inputs.emplace_back(i);
     ctx.output = output;
+    check_output_file(ctx.output);
+    // Held until the output is written: no other run writes into this folder meanwhile
+    // (a stage run by `isolayer run` works under the runner's lock).
+    const FolderLock lock(ctx.output.has_parent_path() ? ctx.output.parent_path() : std::filesystem::path("."));
+    if (!lock.took_over().empty()) log_line(lock.took_over());
     std::unique_ptr<tbb::global_control> limit;
     if (threads > 0)
       limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,

@@ -38,6 +38,11 @@ struct StageProgram {
   std::vector<std::pair<std::string, std::vector<ParamSpec>>> also_reads = {};
 };
 
+// Checks that `output` can be a stage's output file: not a directory, in a folder that exists.
+// (Whether the folder is writable is found as its lock is taken, with the system's reason.)
+// @throw InputError naming the path and the problem
+void check_output_file(const std::filesystem::path& output);
+
 int stage_main(int argc, char** argv, const StageProgram& program);
 
 // The hash of the running executable: outputs made by another build are stale.

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "child_process.h"
+#include "folder_lock.h"
 #include "cli.h"
 #include "h5file.h"
 #include "hash.h"
@@ -328,4 +329,110 @@ TEST(Runner, FailingVerificationExitsThreeWithTheReasons) {
                                                       "--set", "verify.min_volume_ratio=0.4", "--set", "verify.accept=true"});
   EXPECT_EQ(lenient.status, 0) << lenient.err;
   EXPECT_EQ(nlohmann::json::parse(test::read_text(out / "report.json"))["verify"]["accepted"], true);
+}
+
+// Two runs started together into one folder, the second with another τ0 (issue 17): one is
+// refused at once, naming the folder and the run that holds it; the other's results are whole
+// and its own (report.json's parameters are its own, and every stage is up to date for it).
+TEST(Runner, TwoRunsIntoOneFolderOneIsRefusedTheOtherKeepsItsOwnResults) {
+  const auto out = test::temp_dir("twice") / "out";
+  const std::vector<std::string> tau[2] = {{}, {"--set", "process.tau0_mm=0.55"}};
+  test::Run runs[2];
+  std::thread second([&] { runs[1] = run_demo(out, tau[1]); });
+  runs[0] = run_demo(out, tau[0]);
+  second.join();
+  ASSERT_NE(runs[0].status == 0, runs[1].status == 0) << "exactly one must succeed:\n" << runs[0].err << "\n" << runs[1].err;
+  const int won = runs[0].status == 0 ? 0 : 1, lost = 1 - won;
+  EXPECT_EQ(runs[lost].status, 2) << runs[lost].err;
+  EXPECT_EQ(std::count(runs[lost].err.begin(), runs[lost].err.end(), '\n'), 1) << runs[lost].err;
+  EXPECT_TRUE(std::regex_search(runs[lost].err, std::regex("^isolayer: " + out.string() +
+                                                           ": in use by another isolayer run \\((pid [0-9]+ on .+ since .+|just starting)\\)")))
+      << runs[lost].err;
+  const auto report = nlohmann::json::parse(test::read_text(out / "report.json"));
+  EXPECT_EQ(report["params"]["process"]["tau0_mm"].get<double>(), won == 0 ? 0.5 : 0.55);
+  const auto again = run_demo(out, tau[won]);
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(again.err.find(": running"), std::string::npos) << "the winner's results were mixed with the other's:\n" << again.err;
+  EXPECT_FALSE(std::filesystem::exists(out / kFolderLockName)) << "the lock file is left behind";
+}
+
+// A stage run alone takes the folder's lock too, and is refused while another process holds
+// it; the message names the holder by its pid.
+TEST(Runner, AStageRunAloneIsRefusedWhileTheFolderIsLocked) {
+  const auto out = test::temp_dir("stage_locked");
+  {
+    const FolderLock held(out);
+    const auto r = test::run_program("isolayer-field", {demo_part(), "-o", (out / "field.h5").string()});
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("isolayer-field: " + out.string() + ": in use by another isolayer run (pid " +
+                         std::to_string(::getpid()) + " on "),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out / "field.h5"));
+  }
+  const auto r = test::run_program("isolayer-field", {demo_part(), "-o", (out / "field.h5").string()});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(test::files_in(out), (std::vector<std::string>{"field.h5", "field.xmf"}));
+}
+
+// A run killed (SIGKILL: nothing of it runs to release anything) leaves its record in the lock
+// file; the OS has released the lock itself, and the next run takes it over with one note.
+TEST(Runner, AKilledRunsStaleLockIsTakenOverWithANote) {
+  const auto out = test::temp_dir("stale") / "out";
+  ASSERT_TRUE(run_and_kill(out, "fill", std::chrono::milliseconds(0)));
+  ASSERT_TRUE(std::filesystem::exists(out / kFolderLockName));
+  const std::string record = test::read_text(out / kFolderLockName);
+  EXPECT_TRUE(std::regex_search(record, std::regex("^pid [0-9]+ on .+ since .+\n$"))) << record;
+  const auto resumed = run_demo(out);
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("isolayer: " + out.string() + ": took over the lock of a run that is gone (" +
+                             record.substr(0, record.size() - 1) + ")\n"),
+            std::string::npos)
+      << resumed.err;
+  EXPECT_FALSE(std::filesystem::exists(out / kFolderLockName));
+}
+
+// -o checked before any stage runs: a file named as the run folder, a folder inside a file,
+// a folder nobody may write into; and a stage's -o naming a directory or a missing folder.
+TEST(Runner, OutputPathsThatCannotBeWrittenAreRefusedBeforeAnyStageRuns) {
+  const auto dir = test::temp_dir("badout");
+  test::write_text(dir / "file", "not a folder");
+  auto r = run_demo(dir / "file");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "isolayer: " + (dir / "file").string() + ": is a file, not a folder (-o names the run folder)\n");
+  r = run_demo(dir / "file" / "out");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "isolayer: " + (dir / "file" / "out").string() + ": cannot be made, " + (dir / "file").string() +
+                       " is a file, not a folder\n");
+  EXPECT_EQ(test::read_text(dir / "file"), "not a folder");
+
+  // Root writes anywhere, so the unwritable folder is tried as user nobody.
+  const auto locked = dir / "readonly";
+  std::filesystem::create_directory(locked);
+  std::filesystem::permissions(dir, std::filesystem::perms::all);
+  std::filesystem::permissions(locked, std::filesystem::perms::owner_all | std::filesystem::perms::group_read |
+                                           std::filesystem::perms::group_exec | std::filesystem::perms::others_read |
+                                           std::filesystem::perms::others_exec);
+  std::vector<std::string> as_nobody;
+  if (::geteuid() == 0) as_nobody = {"setpriv", "--reuid=65534", "--regid=65534", "--clear-groups"};
+  for (const auto& out : {locked, locked / "out"}) {
+    r = test::run_program("isolayer", {"run", demo_part(), "-o", out.string()}, {}, as_nobody);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("isolayer: " + out.string() + ": cannot ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find("(Permission denied)"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("running"), std::string::npos) << "a stage ran: " << r.err;
+  }
+  r = test::run_program("isolayer-field", {demo_part(), "-o", (locked / "field.h5").string()}, {}, as_nobody);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(r.err, "isolayer-field: " + locked.string() + ": cannot lock the run folder to write into it (Permission denied)\n");
+  EXPECT_TRUE(test::files_in(locked).empty());
+
+  r = test::run_program("isolayer-field", {demo_part(), "-o", dir.string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "isolayer-field: " + dir.string() + ": is a directory (-o names the output file)\n");
+  r = test::run_program("isolayer-field", {demo_part(), "-o", (dir / "none" / "field.h5").string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "isolayer-field: " + (dir / "none").string() + ": no such folder (for the output " +
+                       (dir / "none" / "field.h5").string() + ")\n");
 }

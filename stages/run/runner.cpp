@@ -5,11 +5,13 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "child_process.h"
 #include "error.h"
+#include "folder_lock.h"
 #include "h5file.h"
 #include "hash.h"
 #include "log.h"
@@ -47,6 +49,29 @@ void check_sections(const PipelineConfig& config) {
   for (const auto& [section, _] : config.sections)
     if (!known.count(section))
       throw InputError(config.source + ": unknown section [" + section + "] (not a stage of pipeline.stages, nor [process])");
+}
+
+// -o names the run folder: a file there, or a folder that cannot be made, is bad input (before
+// any stage runs; whether it is writable is found as its lock is taken).
+void check_run_folder(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
+    throw InputError(dir.string() + ": is a file, not a folder (-o names the run folder)");
+  for (auto p = dir.parent_path(); !p.empty(); p = p.parent_path()) {
+    if (std::filesystem::is_directory(p, ec)) break;
+    if (std::filesystem::exists(p, ec))
+      throw InputError(dir.string() + ": cannot be made, " + p.string() + " is a file, not a folder");
+    if (p == p.parent_path()) break;
+  }
+}
+
+// Takes the run folder's lock and lets the stages work under it; says so when it took over a
+// lock left by a run that was killed.
+std::unique_ptr<FolderLock> lock_run_folder(const std::filesystem::path& dir) {
+  auto lock = std::make_unique<FolderLock>(dir);
+  if (!lock->took_over().empty()) log_line(lock->took_over());
+  lock->share_with_children();
+  return lock;
 }
 
 // Asks each stage to check its parameters before anything runs.
@@ -171,6 +196,7 @@ int verify_run(const RunOptions& o) {
     for (const char* name : {"post.h5", "field.h5"})
       if (!std::filesystem::is_regular_file(o.out_dir / name, ec))
         throw InputError((o.out_dir / name).string() + ": no such file (run `isolayer run` into this directory first)");
+    const auto lock = lock_run_folder(o.out_dir);
     std::vector<std::string> args = {(o.out_dir / "post.h5").string(), (o.out_dir / "field.h5").string(), "-o",
                                      (o.out_dir / "verify.h5").string()};
     const auto more = common_args(o);
@@ -236,6 +262,7 @@ int run_pipeline(const RunOptions& o) {
       throw InputError(o.mesh.string() + (std::filesystem::is_directory(o.mesh, ec) ? ": is a directory, not a mesh file"
                                           : std::filesystem::exists(o.mesh, ec)   ? ": is not a regular file"
                                                                                   : ": no such file"));
+    check_run_folder(o.out_dir);
     const std::vector<PlannedStage> stages = plan(o, config);
     const auto known = [&](const std::optional<std::string>& name, const char* flag) {
       if (!name) return;
@@ -247,8 +274,17 @@ int run_pipeline(const RunOptions& o) {
     known(o.only, "--only");
 
     if (!std::filesystem::exists(o.out_dir, ec)) {
-      std::filesystem::create_directories(o.out_dir);
+      std::filesystem::create_directories(o.out_dir, ec);
+      if (ec) throw InputError(o.out_dir.string() + ": cannot create the run folder (" + ec.message() + ")");
       created_dir = true;
+    }
+    std::unique_ptr<FolderLock> lock;
+    try {
+      lock = lock_run_folder(o.out_dir);
+    } catch (const InputError&) {
+      if (created_dir) std::filesystem::remove(o.out_dir, ec);
+      created_dir = false;  // another run may have made it meanwhile: leave it
+      throw;
     }
     remove_stale_temporaries(o.out_dir);
 
@@ -281,6 +317,7 @@ int run_pipeline(const RunOptions& o) {
         // report below says so and the run ends with 3.
         if (r.exit_status != 0 && r.exit_status != kExitPlanRejected) {
           std::cerr << "isolayer: stage " << name << " failed (exit status " << r.exit_status << ")\n";
+          lock.reset();
           if (created_dir) std::filesystem::remove(o.out_dir, ec);  // only if still empty
           return r.exit_status == kExitBadInput ? kExitBadInput : kExitInternal;
         }
