@@ -98,3 +98,63 @@ INSTANTIATE_TEST_SUITE_P(Models, FieldOnModels,
                            std::string n = info.param;
                            return n.substr(0, n.find('.'));
                          });
+
+// A part in the wrong unit (issue 17): the demo part drawn in metres or in inches, and a 2 m
+// part, are refused with one line giving its size and the scale that makes it printable; with
+// that scale (recorded in field.h5's parameters) it is accepted, and field.check_size=false
+// takes it as it is.
+TEST(FieldStage, APartInTheWrongUnitIsRefusedWithTheScaleThatFixesIt) {
+  const auto dir = test::temp_dir("units");
+  const TriangleMesh demo = read_solid(std::string(ISOLAYER_SOURCE_DIR) + "/data/demo/mushroom.stl").mesh;
+  struct Case {
+    std::string name;
+    TriangleMesh mesh;
+    std::string problem, hint, scale;
+    std::vector<std::string> extra;  // the 2 m box is 12 faces: remeshing it at 1 mm is not the point
+  };
+  TriangleMesh metres = demo, inches = demo;
+  metres.V *= 0.001;
+  inches.V /= 25.4;
+  const std::vector<Case> cases = {
+      {"metres.stl", metres, "lower than one layer (process.tau_min_mm = 0.3 mm)", "drawn in metres? --set field.scale=1000 makes it ", "1000", {}},
+      {"inches.stl", inches, "its base narrower than two beads (2 process.step_over_mm = 2 mm)",
+       "drawn in inches? --set field.scale=25.4 makes it ", "25.4", {}},
+      {"two_metres.stl", test::box(0, 0, 0, 2000, 500, 300), "larger than the build volume 400 x 400 x 400 mm (field.build_volume_mm)",
+       "to print it smaller, --set field.scale=0.2 makes it 400 x 100 x 60 mm", "0.2", {"--set", "field.remesh=never"}},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    const auto mesh = dir / c.name;
+    write_mesh(mesh, c.mesh);
+    const auto out = dir / (c.name + ".out");
+    std::filesystem::create_directory(out);
+    std::vector<std::string> args = {mesh.string(), "-o", (out / "field.h5").string()};
+    args.insert(args.end(), c.extra.begin(), c.extra.end());
+    const auto refused = test::run_program("isolayer-field", args);
+    EXPECT_EQ(refused.status, 2) << refused.err;
+    EXPECT_EQ(refused.err.rfind("isolayer-field: " + mesh.string() + ": the part is ", 0), 0u) << refused.err;
+    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+    for (const auto& part : {c.problem, c.hint, std::string("(field.check_size=false plans it as it is)")})
+      EXPECT_NE(refused.err.find(part), std::string::npos) << "expected \"" << part << "\" in " << refused.err;
+    EXPECT_TRUE(test::files_in(out).empty());
+
+    auto scaled = args;
+    scaled.insert(scaled.end(), {"--set", "field.scale=" + c.scale});
+    const auto accepted = test::run_program("isolayer-field", scaled);
+    ASSERT_EQ(accepted.status, 0) << accepted.err;
+    const h5::Reader field(out / "field.h5");
+    const std::string params = field.provenance().params;
+    const auto at = params.find("field.scale = ");
+    ASSERT_NE(at, std::string::npos) << params;
+    EXPECT_DOUBLE_EQ(std::stod(params.substr(at + 14)), std::stod(c.scale)) << params;
+    const auto V = field.read_matrix<double>("mesh/vertices");
+    const double factor = std::stod(c.scale);
+    EXPECT_NEAR(V.col(2).maxCoeff() - V.col(2).minCoeff(), factor * (c.mesh.V.col(2).maxCoeff() - c.mesh.V.col(2).minCoeff()), 1e-6);
+
+    auto as_is = args;
+    as_is.insert(as_is.end(), {"--set", "field.check_size=false", "--set", "field.remesh=never"});
+    std::filesystem::remove(out / "field.h5");
+    const auto taken = test::run_program("isolayer-field", as_is);
+    EXPECT_EQ(taken.status, 0) << taken.err;
+  }
+}

@@ -1,6 +1,7 @@
 #include "field.h"
 
 #include <cmath>
+#include <limits>
 
 #include "error.h"
 #include "mesh_io.h"
@@ -32,17 +33,67 @@ std::vector<int> base_vertices(const BaseRegion& base) {
 
 namespace {
 
-void check_build_volume(const TriangleMesh& m, const std::array<double, 3>& volume, const std::string& what) {
-  const Eigen::RowVector3d size = m.V.colwise().maxCoeff() - m.V.colwise().minCoeff();
+std::string size_text(const Eigen::RowVector3d& size) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%.4g x %.4g x %.4g mm", size(0), size(1), size(2));
+  return buf;
+}
+
+// Why a part of `size` (mm, x y z) is not printable as it is, or empty.
+std::string size_problem(const Eigen::RowVector3d& size, const FieldOptions& o) {
+  char buf[256];
   for (int k = 0; k < 3; ++k)
-    if (size(k) > volume[static_cast<std::size_t>(k)]) {
-      char msg[256];
-      std::snprintf(msg, sizeof msg,
-                    ": the part is %.1f x %.1f x %.1f mm, larger than the build volume %.0f x %.0f x %.0f mm "
-                    "(field.build_volume_mm; field.scale sizes the part)",
-                    size(0), size(1), size(2), volume[0], volume[1], volume[2]);
-      throw InputError(what + msg);
+    if (size(k) > o.build_volume_mm[static_cast<std::size_t>(k)]) {
+      std::snprintf(buf, sizeof buf, "larger than the build volume %.4g x %.4g x %.4g mm (field.build_volume_mm)",
+                    o.build_volume_mm[0], o.build_volume_mm[1], o.build_volume_mm[2]);
+      return buf;
     }
+  if (size(2) < o.min_height_mm) {
+    std::snprintf(buf, sizeof buf, "lower than one layer (process.tau_min_mm = %.4g mm)", o.min_height_mm);
+    return buf;
+  }
+  if (std::max(size(0), size(1)) < o.min_base_mm) {
+    std::snprintf(buf, sizeof buf, "its base narrower than two beads (2 process.step_over_mm = %.4g mm)", o.min_base_mm);
+    return buf;
+  }
+  return {};
+}
+
+// Rounds down to two significant digits (a scale that fits stays one that fits).
+double round_down_2(double x) {
+  const double unit = std::pow(10.0, std::floor(std::log10(x)) - 1);
+  return std::floor(x / unit + 1e-9) * unit;
+}
+
+// A part whose size makes no sense for the machine is almost always in the wrong unit
+// (PrusaSlicer asks the same): refused with the scale that makes it printable.
+void check_part_size(const TriangleMesh& m, const FieldOptions& o, const std::string& what) {
+  if (!o.check_size) return;
+  const Eigen::RowVector3d size = m.V.colwise().maxCoeff() - m.V.colwise().minCoeff();
+  const std::string problem = size_problem(size, o);
+  if (problem.empty()) return;
+  std::string hint;
+  char buf[256];
+  const bool too_large = problem.starts_with("larger");
+  if (too_large) {
+    double fit = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k) fit = std::min(fit, o.build_volume_mm[static_cast<std::size_t>(k)] / size(k));
+    const double factor = round_down_2(fit);
+    std::snprintf(buf, sizeof buf, "to print it smaller, --set field.scale=%g makes it %s", o.scale * factor,
+                  size_text(size * factor).c_str());
+    hint = buf;
+  } else {
+    for (const auto& [factor, unit] : {std::pair{1000.0, "metres"}, std::pair{25.4, "inches"}})
+      if (size_problem(size * factor, o).empty()) {
+        std::snprintf(buf, sizeof buf, "drawn in %s? --set field.scale=%g makes it %s", unit, o.scale * factor,
+                      size_text(size * factor).c_str());
+        hint = buf;
+        break;
+      }
+    if (hint.empty()) hint = "drawn in another unit? --set field.scale=1000 for metres, 25.4 for inches";
+  }
+  throw InputError(what + ": the part is " + size_text(size) + ", " + problem + "; " + hint +
+                   " (field.check_size=false plans it as it is)");
 }
 
 // Moves the lowest point to z = 0 and records it in the transform.
@@ -98,7 +149,7 @@ FieldResult compute_field(const TriangleMesh& input, const FieldOptions& o, cons
     check_solid(m, what + " (after cutting at z = " + std::to_string(*o.cut_base_z) + ")");
   }
   drop_to_base_plane(m, r.transform);
-  check_build_volume(m, o.build_volume_mm, what);
+  check_part_size(m, o, what);
   (void)find_base(m, o.base, what);  // fail fast, before remeshing
 
   if (o.remesh != RemeshMode::Never) {

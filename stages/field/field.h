@@ -22,6 +22,12 @@ struct FieldOptions {
   double scale = 1.0;
   std::optional<double> cut_base_z;  // in the rotated and scaled frame, before the base moves to z = 0
   std::array<double, 3> build_volume_mm{400, 400, 400};
+  // The part's size is checked for a unit mistake (issue 17): lower than one layer, a base
+  // narrower than two beads, or beyond build_volume_mm is refused, with the scale that would
+  // make it printable, unless check_size is false.
+  double min_height_mm = 0.3;  // one layer: process.tau_min_mm
+  double min_base_mm = 2.0;    // two beads: 2 process.step_over_mm (no ring inside the outer one below)
+  bool check_size = true;
   BaseOptions base;
   RemeshMode remesh = RemeshMode::Auto;
   RemeshOptions remesh_options;

@@ -24,6 +24,9 @@ std::vector<ParamSpec> field_params() {
       number_param("base_angle_deg", 1.0, 0.0, 45.0, "deg", "a base face's normal lies within this of -Z"),
       list_param("build_volume_mm", {400, 400, 400}, 3, "mm", "largest part the machine builds (x, y, z)", 0.0,
                  std::numeric_limits<double>::infinity(), true),
+      bool_param("check_size", true,
+                 "refuse a part lower than one layer (process.tau_min_mm), with a base narrower than two beads (2 "
+                 "process.step_over_mm) or beyond build_volume_mm, as drawn in another unit; false plans it as it is"),
       choice_param("remesh", "auto", {"auto", "always", "never"},
                    "isotropic remeshing where faces are too long or thin (auto), everywhere, or not at all"),
       optional_number_param("remesh_edge_mm", 0.0, 100.0, "mm", "target edge length (default: process.step_over_mm)",
@@ -48,6 +51,9 @@ field::FieldOptions options_from(const StageContext& ctx) {
   for (double v : vol)
     if (!(v > 0)) throw InputError("field.build_volume_mm: every size must be positive");
   o.build_volume_mm = {vol[0], vol[1], vol[2]};
+  o.min_height_mm = ctx.process.number("tau_min_mm");
+  o.min_base_mm = 2 * ctx.process.number("step_over_mm");
+  o.check_size = p.boolean("check_size");
   o.base.max_angle_deg = p.number("base_angle_deg");
   const std::string& remesh = p.choice("remesh");
   o.remesh = remesh == "auto" ? field::RemeshMode::Auto
