@@ -20,6 +20,15 @@ class PlanRejected : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The operating system refused to write (or read) a file: the disk is full, a quota or a
+// file-size limit is reached, an I/O error. Not bad input and not a bug: the message is one
+// line naming the file and the system's reason ("No space left on device"); the exit status
+// is that of an internal failure (DESIGN.md allows no other), the message says which.
+class IoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInternal = 1;
 inline constexpr int kExitBadInput = 2;

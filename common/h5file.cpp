@@ -9,6 +9,7 @@
 #include <cstring>
 #include <cstdlib>
 #include <ctime>
+#include <limits>
 #include <map>
 
 #include "error.h"
@@ -41,8 +42,33 @@ struct Handle {
   operator hid_t() const { return id; }
 };
 
+// The operating system's error behind the failure on HDF5's error stack: its file drivers
+// record "errno = N" in their message when a system call fails (a full disk shows only there:
+// HDF5 returns its own generic failure, and errno itself may have been changed since).
+int os_error_on_stack() {
+  int found = 0;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD,
+           [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
+             const char* at = e->desc ? std::strstr(e->desc, "errno = ") : nullptr;
+             if (at && *static_cast<int*>(out) == 0) *static_cast<int*>(out) = std::atoi(at + 8);
+             return 0;
+           },
+           &found);
+  return found;
+}
+
+// An I/O failure of the system (full disk, quota, size limit, device error) as it is, with
+// its reason; anything else is HDF5's own failure, an internal error.
+[[noreturn]] void fail(const std::string& what) {
+  int err = os_error_on_stack();
+  if (err == 0) err = errno;
+  if (err == ENOSPC || err == EDQUOT || err == EFBIG || err == EIO || err == EROFS)
+    throw IoError(std::string("cannot write (") + std::strerror(err) + ")");
+  throw std::runtime_error("HDF5: " + what + " failed");
+}
+
 void check(herr_t status, const std::string& what) {
-  if (status < 0) throw std::runtime_error("HDF5: " + what + " failed");
+  if (status < 0) fail(what);
 }
 
 hid_t memory_type(DType t) { return t == DType::Float64 ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64; }
@@ -133,12 +159,14 @@ std::string iso_time_now() {
   return buf;
 }
 
-void fsync_path(const std::filesystem::path& p, int flags) {
+// fsync of a file or directory; the errno of a failed fsync (0 when done, or when the path
+// cannot be opened: nothing to flush then).
+int fsync_path(const std::filesystem::path& p, int flags) {
   const int fd = ::open(p.c_str(), flags);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
+  if (fd < 0) return 0;
+  const int err = ::fsync(fd) == 0 ? 0 : errno;
+  ::close(fd);
+  return err == EINVAL ? 0 : err;  // EINVAL: a file that cannot be synced (a pipe, some special files)
 }
 
 }  // namespace
@@ -153,6 +181,16 @@ struct Writer::Impl {
   hid_t file = -1;
   std::map<std::string, std::uint64_t> checksums;  // dataset path -> checksum, sorted
   bool committed = false;
+
+  // Runs `body`, naming the file in a system's I/O error (check() knows only the reason).
+  template <class F>
+  void guarded(F&& body) {
+    try {
+      body();
+    } catch (const IoError& e) {
+      throw IoError(final_path.string() + ": " + e.what());
+    }
+  }
 
   // Creates the groups leading to `path` ("a/b/c" creates "/a" and "/a/b").
   void ensure_parents(const std::string& path) {
@@ -207,11 +245,11 @@ void write_dataset(Writer::Impl& w, std::string_view name, std::span<const T> da
 
 void Writer::write(std::string_view name, std::span<const double> data, Shape shape, std::string_view description,
                    std::string_view unit) {
-  write_dataset(*impl_, name, data, shape, DType::Float64, description, unit);
+  impl_->guarded([&] { write_dataset(*impl_, name, data, shape, DType::Float64, description, unit); });
 }
 void Writer::write(std::string_view name, std::span<const std::int64_t> data, Shape shape,
                    std::string_view description, std::string_view unit) {
-  write_dataset(*impl_, name, data, shape, DType::Int64, description, unit);
+  impl_->guarded([&] { write_dataset(*impl_, name, data, shape, DType::Int64, description, unit); });
 }
 
 namespace {
@@ -241,24 +279,34 @@ void write_dataset(Writer::Impl& w, std::string_view name, std::span<const T> da
 
 void Writer::attribute(std::string_view object, std::string_view name, std::string_view value) {
   const std::string p = object_path(object);
-  Handle obj(H5Oopen(impl_->file, p.c_str(), H5P_DEFAULT), H5Oclose);
-  check(obj.id, "open " + p);
-  write_string_attribute(obj, name, value);
+  impl_->guarded([&] {
+    Handle obj(H5Oopen(impl_->file, p.c_str(), H5P_DEFAULT), H5Oclose);
+    check(obj.id, "open " + p);
+    write_string_attribute(obj, name, value);
+  });
 }
 void Writer::attribute(std::string_view object, std::string_view name, double value) {
   const std::string p = object_path(object);
-  Handle obj(H5Oopen(impl_->file, p.c_str(), H5P_DEFAULT), H5Oclose);
-  check(obj.id, "open " + p);
-  write_number_attribute(obj, name, value, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE);
+  impl_->guarded([&] {
+    Handle obj(H5Oopen(impl_->file, p.c_str(), H5P_DEFAULT), H5Oclose);
+    check(obj.id, "open " + p);
+    write_number_attribute(obj, name, value, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE);
+  });
 }
 void Writer::attribute(std::string_view object, std::string_view name, std::int64_t value) {
   const std::string p = object_path(object);
-  Handle obj(H5Oopen(impl_->file, p.c_str(), H5P_DEFAULT), H5Oclose);
-  check(obj.id, "open " + p);
-  write_number_attribute(obj, name, value, H5T_STD_I64LE, H5T_NATIVE_INT64);
+  impl_->guarded([&] {
+    Handle obj(H5Oopen(impl_->file, p.c_str(), H5P_DEFAULT), H5Oclose);
+    check(obj.id, "open " + p);
+    write_number_attribute(obj, name, value, H5T_STD_I64LE, H5T_NATIVE_INT64);
+  });
 }
 
 void Writer::commit(const Provenance& p) {
+  impl_->guarded([&] { commit_here(p); });
+}
+
+void Writer::commit_here(const Provenance& p) {
   // The content hash covers every dataset's checksum and the provenance, not the time, so
   // a downstream stage sees the same input when an upstream one is re-run to equal effect.
   std::string content = impl_->artefact + '\n' + p.stage + '\n' + p.inputs_hash + '\n' + p.params_hash + '\n';
@@ -280,11 +328,14 @@ void Writer::commit(const Provenance& p) {
   attribute("", kAttrChecksum, integrity);
   check(H5Fclose(impl_->file), "close " + impl_->temp_path.string());
   impl_->file = -1;
-  fsync_path(impl_->temp_path, O_RDONLY);
+  // Where the data reach the disk only now (a filesystem that defers allocation), a full disk
+  // shows here.
+  if (const int err = fsync_path(impl_->temp_path, O_RDONLY))
+    throw IoError(std::string("cannot write (") + std::strerror(err) + ")");
   std::filesystem::rename(impl_->temp_path, impl_->final_path);
   impl_->committed = true;
   const auto dir = impl_->final_path.has_parent_path() ? impl_->final_path.parent_path() : ".";
-  fsync_path(dir, O_RDONLY | O_DIRECTORY);
+  (void)fsync_path(dir, O_RDONLY | O_DIRECTORY);  // the rename's durability: best effort
 }
 
 // ------------------------------------------------------------------ Reader
@@ -396,6 +447,13 @@ RowMatrix<T> Reader::read_matrix(std::string_view name) const {
   else
     a = read_ints(name);
   if (a.shape.size() > 2) throw InputError(path_.string() + ": dataset " + std::string(name) + " is not a matrix");
+  if constexpr (std::is_same_v<T, int>) {
+    // Indices as int: a value beyond int's range would wrap into a valid-looking index.
+    for (const auto v : a.data)
+      if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+        throw InputError(path_.string() + ": dataset " + std::string(name) + " holds the index " + std::to_string(v) +
+                         ", beyond the range of an index");
+  }
   const Eigen::Index rows = a.shape.empty() ? 0 : static_cast<Eigen::Index>(a.shape[0]);
   const Eigen::Index cols = a.shape.size() == 2 ? static_cast<Eigen::Index>(a.shape[1]) : 1;
   return Eigen::Map<const RowMatrix<Stored>>(a.data.data(), rows, cols).template cast<T>();
@@ -403,6 +461,34 @@ RowMatrix<T> Reader::read_matrix(std::string_view name) const {
 template RowMatrix<double> Reader::read_matrix<double>(std::string_view) const;
 template RowMatrix<std::int64_t> Reader::read_matrix<std::int64_t>(std::string_view) const;
 template RowMatrix<int> Reader::read_matrix<int>(std::string_view) const;
+
+std::vector<std::int64_t> Reader::read_offsets(std::string_view name, std::uint64_t rows,
+                                               std::optional<std::uint64_t> items) const {
+  std::vector<std::int64_t> o = read_ints(name).data;
+  const auto bad = [&](const std::string& why) {
+    return InputError(path_.string() + ": dataset " + std::string(name) + " " + why + " (inconsistent CSR offsets)");
+  };
+  if (o.empty()) throw bad("is empty (it holds at least the 0 that starts the first item)");
+  if (items && o.size() != *items + 1)
+    throw bad("has " + std::to_string(o.size()) + " offsets for " + std::to_string(*items) + " items");
+  if (o.front() != 0) throw bad("starts at " + std::to_string(o.front()) + ", not 0");
+  for (std::size_t i = 1; i < o.size(); ++i)
+    if (o[i] < o[i - 1]) throw bad("decreases at " + std::to_string(i) + " (" + std::to_string(o[i - 1]) + " to " + std::to_string(o[i]) + ")");
+  if (static_cast<std::uint64_t>(o.back()) != rows)
+    throw bad("ends at " + std::to_string(o.back()) + ", its data has " + std::to_string(rows) + " rows");
+  return o;
+}
+
+void Reader::check_rows(std::string_view name, std::uint64_t rows, std::uint64_t expected, std::string_view of_what) const {
+  if (rows != expected)
+    throw InputError(path_.string() + ": dataset " + std::string(name) + " has " + std::to_string(rows) + " rows, " +
+                     std::string(of_what) + " have " + std::to_string(expected));
+}
+
+void Reader::throw_bad_index(std::string_view name, std::int64_t value, std::int64_t bound) const {
+  throw InputError(path_.string() + ": dataset " + std::string(name) + " holds the index " + std::to_string(value) +
+                   ", outside 0 to " + std::to_string(bound - 1));
+}
 
 std::optional<std::string> Reader::string_attribute(std::string_view object, std::string_view name) const {
   const std::string p = object_path(object);

@@ -104,12 +104,27 @@ class Writer {
   // Adds the provenance, tool version, creation time and content hash, closes the file and
   // renames it into place. The creation time is SOURCE_DATE_EPOCH when that is set (the
   // reproducible-builds convention), so a fixed environment gives byte-identical files.
+  // @throw IoError naming the file and the system's reason when the disk is full (or another
+  //        system I/O failure); as do write() and attribute()
   void commit(const Provenance& provenance);
 
   struct Impl;  // opaque: keeps HDF5's headers out of every includer
 
  private:
+  void commit_here(const Provenance& provenance);
   Impl* impl_;
+};
+
+// Ragged data as read back (Reader::read_csr): item i is rows offsets[i] to offsets[i+1]-1 of
+// `data`; the offsets are checked, so these slices are always inside `data`.
+template <class T>
+struct Csr {
+  RowMatrix<T> data;
+  std::vector<std::int64_t> offsets;  // count() + 1 values, from 0 to data.rows()
+  std::size_t count() const { return offsets.empty() ? 0 : offsets.size() - 1; }
+  Eigen::Index begin(std::size_t i) const { return static_cast<Eigen::Index>(offsets[i]); }
+  Eigen::Index size(std::size_t i) const { return static_cast<Eigen::Index>(offsets[i + 1] - offsets[i]); }
+  auto item(std::size_t i) const { return data.middleRows(begin(i), size(i)); }
 };
 
 class Reader {
@@ -138,6 +153,31 @@ class Reader {
   template <class T>
   RowMatrix<T> read_matrix(std::string_view name) const;
 
+  // CSR offsets, checked: they start at 0, never decrease and end at `rows` (the rows of the
+  // data they index), and number items + 1 when `items` is given.
+  // @throw InputError naming the file and the dataset when they do not
+  std::vector<std::int64_t> read_offsets(std::string_view name, std::uint64_t rows,
+                                         std::optional<std::uint64_t> items = std::nullopt) const;
+  // <group>/data and <group>/offsets as write_csr writes them, the offsets checked as by
+  // read_offsets (`items`: how many items the reader expects, when it knows).
+  template <class T>
+  Csr<T> read_csr(std::string_view group, std::optional<std::uint64_t> items = std::nullopt) const;
+  // Indices read from dataset `name` must lie in [0, bound).
+  // @throw InputError naming the file and the dataset otherwise
+  template <class Derived>
+  void check_indices(std::string_view name, const Eigen::DenseBase<Derived>& values, std::int64_t bound) const;
+  // Faces CSR whose indices are local to their item's vertices (vertex_offsets: the vertices'
+  // CSR offsets, one item each): every face's indices within its own item.
+  void check_indices(std::string_view name, const std::vector<std::int64_t>& values, std::int64_t bound) const {
+    check_indices(name, Eigen::Map<const Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1>>(
+                            values.data(), static_cast<Eigen::Index>(values.size())), bound);
+  }
+  template <class T>
+  void check_local_indices(std::string_view name, const Csr<T>& faces, const std::vector<std::int64_t>& vertex_offsets) const;
+  // A dataset meant to have one row per item of another must: `rows` against `expected`.
+  // @throw InputError naming the file and the dataset otherwise
+  void check_rows(std::string_view name, std::uint64_t rows, std::uint64_t expected, std::string_view of_what) const;
+
   std::optional<std::string> string_attribute(std::string_view object, std::string_view name) const;
   std::optional<double> number_attribute(std::string_view object, std::string_view name) const;
   // Every attribute of an object as text, in creation order (for inspection).
@@ -146,11 +186,37 @@ class Reader {
   Provenance provenance() const;
 
  private:
+  [[noreturn]] void throw_bad_index(std::string_view name, std::int64_t value, std::int64_t bound) const;
   std::filesystem::path path_;
   std::int64_t file_;
 };
 
 // ---- templates ----
+
+template <class T>
+Csr<T> Reader::read_csr(std::string_view group, std::optional<std::uint64_t> items) const {
+  const std::string g(group);
+  Csr<T> c;
+  c.data = read_matrix<T>(g + "/data");
+  c.offsets = read_offsets(g + "/offsets", static_cast<std::uint64_t>(c.data.rows()), items);
+  return c;
+}
+
+template <class Derived>
+void Reader::check_indices(std::string_view name, const Eigen::DenseBase<Derived>& values, std::int64_t bound) const {
+  if (values.size() == 0) return;
+  const auto lo = static_cast<std::int64_t>(values.minCoeff()), hi = static_cast<std::int64_t>(values.maxCoeff());
+  if (lo < 0 || hi >= bound)
+    throw_bad_index(name, lo < 0 ? lo : hi, bound);
+}
+
+template <class T>
+void Reader::check_local_indices(std::string_view name, const Csr<T>& faces,
+                                 const std::vector<std::int64_t>& vertex_offsets) const {
+  check_rows(std::string(name) + "/offsets", faces.offsets.size(), vertex_offsets.size(), "vertex offsets");
+  for (std::size_t i = 0; i < faces.count(); ++i)
+    check_indices(name, faces.item(i), vertex_offsets[i + 1] - vertex_offsets[i]);
+}
 
 template <class Derived>
 void Writer::write_matrix(std::string_view name, const Eigen::DenseBase<Derived>& m, std::string_view description,

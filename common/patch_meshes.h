@@ -36,4 +36,25 @@ struct PatchMeshes {
   }
 };
 
+// The patch meshes written by PatchMeshes::write, read back with every offset and face index
+// checked (h5::Reader::read_csr): `patches` meshes, and the vertices' offsets for datasets
+// that hold a value per vertex.
+struct ReadPatchMeshes {
+  std::vector<TriangleMesh> meshes;
+  std::vector<std::int64_t> vertex_offsets;
+};
+inline ReadPatchMeshes read_patch_meshes(const h5::Reader& r, const std::string& group, std::size_t patches) {
+  const auto V = r.read_csr<double>(group + "/vertices", patches);
+  const auto F = r.read_csr<int>(group + "/faces", patches);
+  r.check_local_indices(group + "/faces/data", F, V.offsets);
+  ReadPatchMeshes out;
+  out.meshes.resize(patches);
+  for (std::size_t i = 0; i < patches; ++i) {
+    out.meshes[i].V = V.item(i);
+    out.meshes[i].F = F.item(i);
+  }
+  out.vertex_offsets = V.offsets;
+  return out;
+}
+
 }  // namespace isolayer

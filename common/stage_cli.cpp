@@ -3,6 +3,8 @@
 #include <tbb/global_control.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -125,6 +127,13 @@ int stage_main(int argc, char** argv, const StageProgram& program) {
   } catch (const PlanRejected& e) {
     std::cerr << "isolayer-" << program.name << ": " << e.what() << "\n";
     return kExitPlanRejected;
+  } catch (const IoError& e) {
+    std::cerr << "isolayer-" << program.name << ": " << e.what() << "\n";
+    // Out at once: HDF5 1.10 crashes at exit (H5F__close_cb in its atexit handler) on a file whose
+    // close failed for want of space, and the message is said; the temporary file is gone already
+    // (the Writer's destructor ran as the error left it).
+    std::fflush(nullptr);
+    std::_Exit(kExitInternal);
   } catch (const std::exception& e) {
     std::cerr << "isolayer-" << program.name << ": internal error: " << e.what() << "\n";
     return kExitInternal;

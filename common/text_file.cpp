@@ -2,6 +2,11 @@
 
 #include "error.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -10,12 +15,34 @@ namespace isolayer {
 
 void write_text_atomically(const std::filesystem::path& path, std::string_view text) {
   auto temp = path;
-  temp += ".tmp";
-  {
-    std::ofstream out(temp, std::ios::binary);
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    if (!out) throw std::runtime_error(temp.string() + ": cannot be written");
+  temp += ".tmp-" + std::to_string(::getpid());
+  // POSIX calls rather than a stream: a full disk must be told as such, with the file.
+  const auto failed = [&](int err) {
+    std::error_code ec;
+    std::filesystem::remove(temp, ec);
+    const std::string why = std::string(" (") + std::strerror(err) + ")";
+    if (err == ENOSPC || err == EDQUOT || err == EFBIG || err == EIO || err == EROFS)
+      return IoError(path.string() + ": cannot write" + why);
+    return IoError(path.string() + ": cannot create the file" + why);
+  };
+  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw failed(errno);
+  for (std::size_t at = 0; at < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + at, text.size() - at);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : ENOSPC;
+      ::close(fd);
+      throw failed(err);
+    }
+    at += static_cast<std::size_t>(n);
   }
+  if (::fsync(fd) != 0 && errno != EINVAL) {
+    const int err = errno;
+    ::close(fd);
+    throw failed(err);
+  }
+  if (::close(fd) != 0) throw failed(errno);
   std::filesystem::rename(temp, path);
 }
 

@@ -7,7 +7,8 @@
 
 namespace isolayer {
 
-// Throws std::runtime_error naming the file when it cannot be written.
+// @throw IoError naming the file and the system's reason (No space left on device) when it
+//        cannot be written; nothing is left at `path` then, nor at the temporary name.
 void write_text_atomically(const std::filesystem::path& path, std::string_view text);
 
 // The whole file as bytes. @throw InputError naming the file when it cannot be opened.

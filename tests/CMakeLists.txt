@@ -30,6 +30,13 @@ isolayer_test(test_bad_params SOURCES test_bad_params.cpp)
 isolayer_test(test_corruption SOURCES test_corruption.cpp LIBS isolayer_runner)
 isolayer_test(test_runner SOURCES test_runner.cpp LIBS isolayer_field_io isolayer_runner)
 
+# Every stage's artefact reader, for the CSR tests and fuzz_stage_readers.
+add_library(isolayer_stage_readers STATIC support/stage_readers.cpp)
+target_include_directories(isolayer_stage_readers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(isolayer_stage_readers PUBLIC isolayer_field_io isolayer_contours_io isolayer_fill_io
+  isolayer_harmonic_io isolayer_slice_io isolayer_path_io)
+isolayer_test(test_stage_readers SOURCES test_stage_readers.cpp LIBS isolayer_stage_readers)
+
 # Solids built by CGAL booleans, for the tests that need branches, feet and holes.
 add_library(isolayer_test_csg STATIC support/csg.cpp)
 target_link_libraries(isolayer_test_csg PUBLIC isolayer_test_support isolayer_meshio)

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -435,4 +436,83 @@ TEST(Runner, OutputPathsThatCannotBeWrittenAreRefusedBeforeAnyStageRuns) {
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(r.err, "isolayer-field: " + (dir / "none").string() + ": no such folder (for the output " +
                        (dir / "none" / "field.h5").string() + ")\n");
+}
+
+namespace {
+
+// `isolayer run` of the demo into `out` in a child whose files may not grow beyond
+// `max_file_bytes` (RLIMIT_FSIZE, SIGXFSZ ignored: a write past it fails with EFBIG, as on a
+// full disk). Returns its exit status and stderr.
+test::Run run_demo_with_file_limit(const std::filesystem::path& out, rlim_t max_file_bytes) {
+  const auto err_file = test::temp_dir("limited") / "stderr";
+  const std::string bin = std::string(ISOLAYER_BIN_DIR) + "/isolayer";
+  std::vector<std::string> args = {bin, "run", demo_part(), "-o", out.string(), "--set", "verify.accept=true"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{max_file_bytes, max_file_bytes};
+    setrlimit(RLIMIT_FSIZE, &limit);
+    setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
+    if (!freopen(err_file.c_str(), "w", stderr)) _exit(126);
+    execv(bin.c_str(), argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  test::Run r;
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = test::read_text(err_file);
+  return r;
+}
+
+// What a stage says when the disk refuses its output: one line naming the file in `out` and
+// the system's `reason`, then the runner's line; no temporary left; exit status 1.
+void expect_io_failure(const test::Run& r, const std::filesystem::path& out, const std::string& reason) {
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(std::regex_search(r.err, std::regex("\nisolayer-[a-z]+: " + out.string() + "/[a-z0-9.]+: cannot write \\(" +
+                                                  reason + "\\)\nisolayer: stage [a-z]+ failed \\(exit status 1\\)\n$")))
+      << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  for (const auto& f : test::files_in(out)) EXPECT_EQ(f.find(".tmp"), std::string::npos) << f;
+}
+
+}  // namespace
+
+// A write the system refuses (here a file-size limit of 1 MB: fill.h5 is 1.3 MB) is reported
+// with the system's reason and the file, exit 1; the run resumes afterwards to the clean run's
+// files, byte for byte.
+TEST(Runner, AWriteTheSystemRefusesIsReportedWithItsReasonAndTheRunResumes) {
+  const auto clean = test::temp_dir("clean_io") / "out";
+  ASSERT_EQ(run_demo(clean).status, 0);
+  const auto out = test::temp_dir("fsize") / "out";
+  const auto limited = run_demo_with_file_limit(out, 1'000'000);
+  expect_io_failure(limited, out, "File too large");
+  EXPECT_TRUE(std::filesystem::exists(out / "field.h5"));
+  const auto resumed = run_demo(out);
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("field: up to date"), std::string::npos) << resumed.err;
+  expect_same_outputs(clean, out, "after a refused write and a resume");
+}
+
+// A full disk: the run folder on a tmpfs of 3 MB (where mounting one is allowed, as root).
+// "No space left on device" and the file; grown to 64 MB, the run resumes to the clean files.
+TEST(Runner, AFullDiskIsReportedAsSuchAndTheRunResumesOnceThereIsRoom) {
+  const auto mount_point = test::temp_dir("tmpfs");
+  if (std::system(("mount -t tmpfs -o size=3m tmpfs '" + mount_point.string() + "' 2>/dev/null").c_str()) != 0)
+    GTEST_SKIP() << "no tmpfs can be mounted here (not root); the file-size limit test stands for it";
+  struct Unmount {
+    std::string at;
+    ~Unmount() { (void)std::system(("umount '" + at + "'").c_str()); }
+  } unmount{mount_point.string()};
+  const auto clean = test::temp_dir("clean_full") / "out";
+  ASSERT_EQ(run_demo(clean).status, 0);
+  const auto out = mount_point / "out";
+  expect_io_failure(run_demo(out), out, "No space left on device");
+  ASSERT_EQ(std::system(("mount -o remount,size=64m '" + mount_point.string() + "'").c_str()), 0);
+  const auto resumed = run_demo(out);
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  expect_same_outputs(clean, out, "after a full disk and a resume");
 }

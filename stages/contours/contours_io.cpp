@@ -102,13 +102,15 @@ std::vector<Level> read_contours(const std::filesystem::path& path) {
   const auto interval = r.read_doubles("levels/interval").data;
   const auto thickness = r.read_doubles("levels/mean_thickness").data;
   const auto iterations = r.read_ints("levels/iterations").data;
-  const auto points = r.read_matrix<double>("loops/points/data");
+  const auto points = r.read_csr<double>("loops/points");
   const auto normals = r.read_matrix<double>("loops/normals");
-  const auto offsets = r.read_ints("loops/points/offsets").data;
+  r.check_rows("loops/normals", normals.rows(), points.data.rows(), "loops/points/data");
   const auto patch_level = r.read_ints("patches/level").data;
-  const auto patch_loops = r.read_ints("patches/loops/data").data;
-  const auto patch_offsets = r.read_ints("patches/loops/offsets").data;
+  const auto patch_loops = r.read_csr<std::int64_t>("patches/loops", patch_level.size());
   const auto frames = r.read_doubles("patches/frame").data;
+  r.check_rows("patches/frame", frames.size(), 12 * patch_level.size(), "12 values a patch in patches/level");
+  r.check_indices("patches/level", patch_level, static_cast<std::int64_t>(delta.size()));
+  r.check_indices("patches/loops/data", patch_loops.data, static_cast<std::int64_t>(points.count()));
   std::vector<Level> levels(delta.size());
   for (std::size_t k = 0; k < levels.size(); ++k) {
     levels[k].delta = delta[k];
@@ -117,16 +119,15 @@ std::vector<Level> read_contours(const std::filesystem::path& path) {
     levels[k].mean_thickness = thickness[k];
     levels[k].iterations = static_cast<int>(iterations[k]);
   }
-  for (std::size_t p = 0; p + 1 < patch_offsets.size(); ++p) {
+  for (std::size_t p = 0; p < patch_loops.count(); ++p) {
     Level& l = levels.at(static_cast<std::size_t>(patch_level[p]));
     LayerPatch patch;
     patch.frame = PrincipalFrame::from(&frames[12 * p]);
-    for (auto i = patch_offsets[p]; i < patch_offsets[p + 1]; ++i) {
-      const auto loop = static_cast<std::size_t>(patch_loops[static_cast<std::size_t>(i)]);
-      const auto begin = offsets[loop], count = offsets[loop + 1] - begin;
+    for (const auto loop_index : patch_loops.item(p).reshaped()) {
+      const auto loop = static_cast<std::size_t>(loop_index);
       ContourLoop c;
-      c.points = points.middleRows(begin, count);
-      c.normals = normals.middleRows(begin, count);
+      c.points = points.item(loop);
+      c.normals = normals.middleRows(points.begin(loop), points.size(loop));
       patch.loops.push_back(static_cast<int>(l.contour.loops.size()));
       l.contour.loops.push_back(std::move(c));
     }

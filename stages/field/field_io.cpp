@@ -1,5 +1,7 @@
 #include "field_io.h"
 
+#include "error.h"
+
 #include <nlohmann/json.hpp>
 
 #include "mesh_geometry.h"
@@ -94,13 +96,24 @@ FieldResult read_field(const std::filesystem::path& path) {
   f.transform = r.read_matrix<double>("mesh/transform");
   f.base.face_is_base = from_flags(r.read_ints("base/face_is_base"));
   f.base.vertex_is_base = from_flags(r.read_ints("base/vertex_is_base"));
-  f.base.l0.data = r.read_ints("l0/data").data;
-  f.base.l0.offsets = r.read_ints("l0/offsets").data;
+  const auto vertices = static_cast<std::int64_t>(f.mesh.V.rows());
+  r.check_indices("mesh/faces", f.mesh.F, vertices);
+  r.check_rows("mesh/vertex_normals", f.normals.rows(), vertices, "mesh/vertices");
+  r.check_rows("base/face_is_base", f.base.face_is_base.size(), f.mesh.F.rows(), "mesh/faces");
+  r.check_rows("base/vertex_is_base", f.base.vertex_is_base.size(), vertices, "mesh/vertices");
+  const auto l0 = r.read_csr<std::int64_t>("l0");
+  r.check_indices("l0/data", l0.data, vertices);
+  f.base.l0.data.assign(l0.data.data(), l0.data.data() + l0.data.size());
+  f.base.l0.offsets = l0.offsets;
   const auto delta = r.read_doubles("field/delta");
+  r.check_rows("field/delta", delta.data.size(), vertices, "mesh/vertices");
   f.delta = Eigen::Map<const Eigen::VectorXd>(delta.data.data(), static_cast<Eigen::Index>(delta.data.size()));
   f.delta_max = r.number_attribute("", "delta_max_mm").value_or(f.delta.size() ? f.delta.maxCoeff() : 0.0);
   f.base.area = r.number_attribute("", "base_area_mm2").value_or(0.0);
-  f.method = field_method(r.string_attribute("", "method").value_or("heat"));
+  const std::string method = r.string_attribute("", "method").value_or("heat");
+  if (method != "heat" && method != "exact" && method != "height")
+    throw InputError(path.string() + ": attribute method is '" + method + "', not heat, exact or height");
+  f.method = field_method(method);
   return f;
 }
 

@@ -97,12 +97,14 @@ std::vector<FilledLevelPatch> read_fill(const std::filesystem::path& path) {
   const auto delta = r.read_doubles("patches/delta").data;
   const auto flattening = r.read_ints("patches/flattening").data;
   const auto frames = r.read_doubles("patches/frame").data;
-  const auto xy = r.read_matrix<double>("mesh2d/vertices/data");
-  const auto v_off = r.read_ints("mesh2d/vertices/offsets").data;
-  const auto faces = r.read_matrix<int>("mesh2d/faces/data");
-  const auto f_off = r.read_ints("mesh2d/faces/offsets").data;
+  const auto xy = r.read_csr<double>("mesh2d/vertices", level.size());
+  const auto faces = r.read_csr<int>("mesh2d/faces", level.size());
+  r.check_local_indices("mesh2d/faces/data", faces, xy.offsets);
   const auto boundary = r.read_ints("mesh2d/on_boundary").data;
   const auto xyz = r.read_matrix<double>("mesh2d/position3d");
+  r.check_rows("mesh2d/on_boundary", boundary.size(), xy.data.rows(), "mesh2d/vertices/data");
+  r.check_rows("mesh2d/position3d", xyz.rows(), xy.data.rows(), "mesh2d/vertices/data");
+  r.check_rows("patches/frame", frames.size(), 12 * level.size(), "12 values a patch in patches/level");
   std::vector<FilledLevelPatch> out(level.size());
   for (std::size_t p = 0; p < out.size(); ++p) {
     out[p].level = static_cast<int>(level[p]);
@@ -110,9 +112,9 @@ std::vector<FilledLevelPatch> read_fill(const std::filesystem::path& path) {
     FilledPatch& f = out[p].patch;
     f.flattening = static_cast<Flattening>(flattening[p]);
     f.frame = PrincipalFrame::from(&frames[12 * p]);
-    const auto v0 = v_off[p], nv = v_off[p + 1] - v0, f0 = f_off[p], nf = f_off[p + 1] - f0;
-    f.planar.vertices = xy.middleRows(v0, nv);
-    f.planar.triangles = faces.middleRows(f0, nf);
+    const auto v0 = xy.begin(p), nv = xy.size(p);
+    f.planar.vertices = xy.item(p);
+    f.planar.triangles = faces.item(p);
     f.position = xyz.middleRows(v0, nv);
     f.on_boundary.assign(boundary.begin() + v0, boundary.begin() + v0 + nv);
   }

@@ -48,10 +48,7 @@ std::vector<Layer> read_layers(const std::filesystem::path& path) {
   const auto normals = r.read_matrix<double>("layers/pca_normal");
   const auto clipped = r.read_ints("layers/clipped").data;
   const auto outside = r.read_ints("layers/outside_vertices").data;
-  const auto V = r.read_matrix<double>("mesh/vertices/data");
-  const auto v_off = r.read_ints("mesh/vertices/offsets").data;
-  const auto F = r.read_matrix<int>("mesh/faces/data");
-  const auto f_off = r.read_ints("mesh/faces/offsets").data;
+  auto meshes = read_patch_meshes(r, "mesh", level.size()).meshes;
   std::vector<Layer> layers(level.size());
   for (std::size_t i = 0; i < layers.size(); ++i) {
     layers[i].level = static_cast<int>(level[i]);
@@ -59,8 +56,7 @@ std::vector<Layer> read_layers(const std::filesystem::path& path) {
     layers[i].pca_normal = normals.row(static_cast<Eigen::Index>(i)).transpose();
     layers[i].clipped = clipped[i] != 0;
     layers[i].outside_before = static_cast<std::size_t>(outside[i]);
-    layers[i].mesh.V = V.middleRows(v_off[i], v_off[i + 1] - v_off[i]);
-    layers[i].mesh.F = F.middleRows(f_off[i], f_off[i + 1] - f_off[i]);
+    layers[i].mesh = std::move(meshes[i]);
   }
   return layers;
 }

@@ -73,19 +73,20 @@ Toolpath read_toolpath(const std::filesystem::path& file) {
   const auto patch = r.read_ints("passes/patch").data;
   const auto pass = r.read_ints("passes/pass").data;
   const auto pass_count = r.read_ints("passes/pass_count").data;
-  const auto stroke_offsets = r.read_ints("passes/stroke_offsets").data;
-  const auto point_offsets = r.read_ints("strokes/point_offsets").data;
   const auto positions = r.read_matrix<double>("points/position");
   const auto axes = r.read_matrix<double>("points/axis");
   const auto thickness = r.read_doubles("points/thickness").data;
   const auto extrusion = r.read_doubles("points/extrusion").data;
   const auto linked = r.read_ints("points/linked").data;
-  const auto bad = [&](const std::string& what) { return InputError(file.string() + ": " + what); };
-  if (stroke_offsets.size() != order.size() + 1 || stroke_offsets.front() != 0 ||
-      stroke_offsets.back() + 1 != static_cast<std::int64_t>(point_offsets.size()))
-    throw bad("passes/stroke_offsets does not match the strokes");
-  if (point_offsets.front() != 0 || point_offsets.back() != static_cast<std::int64_t>(thickness.size()))
-    throw bad("strokes/point_offsets does not match the points");
+  const std::uint64_t points = thickness.size();
+  for (const auto& [name, rows] : {std::pair{"points/position", std::uint64_t(positions.rows())},
+                                   {"points/axis", std::uint64_t(axes.rows())},
+                                   {"points/extrusion", std::uint64_t(extrusion.size())},
+                                   {"points/linked", std::uint64_t(linked.size())}})
+    r.check_rows(name, rows, points, "points/thickness");
+  // Two levels of CSR: passes -> strokes -> points.
+  const auto point_offsets = r.read_offsets("strokes/point_offsets", points);
+  const auto stroke_offsets = r.read_offsets("passes/stroke_offsets", point_offsets.size() - 1, order.size());
   Toolpath tp;
   for (std::size_t k = 0; k < order.size(); ++k) {
     Pass p;
@@ -94,9 +95,7 @@ Toolpath read_toolpath(const std::filesystem::path& file) {
     p.patch = static_cast<int>(patch[k]);
     p.pass = static_cast<int>(pass[k]);
     p.pass_count = static_cast<int>(pass_count[k]);
-    if (stroke_offsets[k + 1] < stroke_offsets[k]) throw bad("passes/stroke_offsets decreases");
     for (auto s = stroke_offsets[k]; s < stroke_offsets[k + 1]; ++s) {
-      if (point_offsets[std::size_t(s) + 1] < point_offsets[std::size_t(s)]) throw bad("strokes/point_offsets decreases");
       Stroke st;
       for (auto i = point_offsets[std::size_t(s)]; i < point_offsets[std::size_t(s) + 1]; ++i) {
         st.positions.push_back(row3(positions, i));

@@ -7,20 +7,10 @@
 #include <numbers>
 
 #include "hash.h"
+#include "text_file.h"
 
 namespace isolayer::post {
 namespace {
-
-void write_text_atomically(const std::filesystem::path& path, const std::string& text) {
-  auto temp = path;
-  temp += ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(temp, std::ios::binary);
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    if (!out) throw std::runtime_error(temp.string() + ": cannot be written");
-  }
-  std::filesystem::rename(temp, path);
-}
 
 nlohmann::json travel_json(const TravelStats& t) {
   // Which travels found no clear route: where they leave and arrive, and the pass they lead into.

@@ -1,5 +1,7 @@
 #include "report.h"
 
+#include "text_file.h"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -103,14 +105,7 @@ std::optional<std::string> plan_rejection(const nlohmann::json& r, const std::fi
 }
 
 void write_report(const std::filesystem::path& path, const nlohmann::json& report) {
-  auto temp = path;
-  temp += ".tmp";
-  {
-    std::ofstream out(temp);
-    out << report.dump(2) << "\n";
-    if (!out) throw std::runtime_error(temp.string() + ": cannot be written");
-  }
-  std::filesystem::rename(temp, path);
+  write_text_atomically(path, report.dump(2) + "\n");
 }
 
 }  // namespace isolayer::run

@@ -181,6 +181,9 @@ int exit_status_of(const std::function<int()>& body) {
   } catch (const InputError& e) {
     if (*e.what()) std::cerr << "isolayer: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const IoError& e) {
+    std::cerr << "isolayer: " << e.what() << "\n";
+    return kExitInternal;
   } catch (const std::exception& e) {
     std::cerr << "isolayer: internal error: " << e.what() << "\n";
     return kExitInternal;
@@ -346,6 +349,9 @@ int run_pipeline(const RunOptions& o) {
     std::error_code ec;
     if (created_dir) std::filesystem::remove(o.out_dir, ec);
     return kExitBadInput;
+  } catch (const IoError& e) {
+    std::cerr << "isolayer: " << e.what() << "\n";
+    return kExitInternal;
   } catch (const std::exception& e) {
     std::cerr << "isolayer: internal error: " << e.what() << "\n";
     return kExitInternal;

@@ -32,8 +32,8 @@ std::optional<std::string> stale_reason(const std::filesystem::path& output, con
 int run_pipeline(const RunOptions& options);
 
 // The exit status of a command's `body`: its own, or 2 with its one line on stderr for an
-// InputError (none for an empty message: the stage has said it), 1 with "internal error" for
-// anything else (DESIGN.md, "Command line").
+// InputError (none for an empty message: the stage has said it), 1 with the system's reason for
+// an IoError (a full disk), 1 with "internal error" for anything else (DESIGN.md, "Command line").
 int exit_status_of(const std::function<int()>& body);
 
 // `isolayer verify DIR`: the verification stage alone on a finished run in options.out_dir

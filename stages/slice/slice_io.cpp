@@ -135,21 +135,20 @@ void write_slice(const std::filesystem::path& path, const Decomposition& curved,
 SliceLayers read_slice_layers(const std::filesystem::path& path) {
   h5::Reader r(path);
   r.validate("slice");
-  const auto V = r.read_matrix<double>("curved/mesh/vertices/data");
-  const auto v_off = r.read_ints("curved/mesh/vertices/offsets").data;
-  const auto F = r.read_matrix<int>("curved/mesh/faces/data");
-  const auto f_off = r.read_ints("curved/mesh/faces/offsets").data;
   const auto order = r.read_ints("curved/patches/order").data;
+  auto meshes = read_patch_meshes(r, "curved/mesh", order.size());
+  const auto& v_off = meshes.vertex_offsets;
   SliceLayers layers;
   layers.method = r.string_attribute("", "layers_method").value_or("surface");
   layers.delta = r.read_doubles("curved/patches/delta").data;
-  layers.meshes.resize(order.size());
+  r.check_rows("curved/patches/delta", layers.delta.size(), order.size(), "curved/patches/order");
+  layers.meshes = std::move(meshes.meshes);
   const auto support = r.read_matrix<double>("curved/mesh/support");
   const auto boundary = r.read_ints("curved/mesh/on_boundary").data;
+  r.check_rows("curved/mesh/support", support.rows(), v_off.back(), "curved/mesh/vertices/data");
+  r.check_rows("curved/mesh/on_boundary", boundary.size(), v_off.back(), "curved/mesh/vertices/data");
   for (std::size_t i = 0; i < order.size(); ++i) {
     layers.order.push_back(static_cast<int>(order[i]));
-    layers.meshes[i].V = V.middleRows(v_off[i], v_off[i + 1] - v_off[i]);
-    layers.meshes[i].F = F.middleRows(f_off[i], f_off[i + 1] - f_off[i]);
     const auto n = v_off[i + 1] - v_off[i];
     layers.support.push_back(support.middleRows(v_off[i], n));
     layers.on_boundary.emplace_back(boundary.begin() + v_off[i], boundary.begin() + v_off[i + 1]);
