@@ -130,7 +130,7 @@ def table1(bin_dir, models_dir, models, work, img_dir):
 # pair sees the same load (CPU time, less sensitive to load than wall time, decides the share).
 # Post variants first: the slice variant rewrites slice.h5, which post reads.
 VARIANTS = [("post", "post.replay_check=false", "the forward-kinematics replay of the machine file"),
-            ("post", "post.kinematics=none", "the machine G-code (leaving G*-code and viewer)"),
+            ("post", "machine.kinematics=none", "the machine G-code (leaving G*-code and viewer)"),
             ("slice", "slice.planar_baseline=false", "the planar baseline (Fig. 27's comparison)")]
 
 

@@ -10,6 +10,7 @@
 #include "error.h"
 #include "hash.h"
 #include "log.h"
+#include "machine.h"
 #include "process_params.h"
 #include "provenance.h"
 
@@ -83,7 +84,9 @@ int stage_main(int argc, char** argv, const StageProgram& program) {
     ctx.stage = program.name;
     ctx.process = resolve_process_params(config);
     ctx.params = resolve_params(config, program.name, program.params);
-    for (const auto& [name, specs] : program.also_reads) ctx.also[name] = resolve_params(config, name, specs);
+    for (const auto& [name, specs] : program.also_reads)  // [machine] is checked whole (its presets, its solids)
+      ctx.also[name] = name == machine::kMachineSection ? machine::resolve_machine_params(config)
+                                                        : resolve_params(config, name, specs);
     if (check_only) {
       nlohmann::json j;
       j["params_hash"] = ctx.provenance().params_hash;

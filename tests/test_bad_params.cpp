@@ -16,6 +16,7 @@
 #include "cli.h"
 #include "error.h"
 #include "params.h"
+#include "machine.h"
 #include "process_params.h"
 
 using namespace isolayer;
@@ -58,19 +59,27 @@ std::vector<Key> keys_of(const std::string& stage) {
   return keys;
 }
 
-// The keys of one section: a stage's own (from its --help), or [process] (shared, so in no
-// stage's --help) from its specs, checked through the first stage.
+// The keys of one section: a stage's own (from its --help), or [process] and [machine] (shared,
+// so in no stage's --help) from their specs, checked through the first stage and through path.
 std::vector<Key> keys_in(const std::string& section) {
-  if (section != kProcessSection) return keys_of(section);
   std::vector<Key> keys;
-  for (const auto& spec : process_param_specs())
-    keys.push_back({stage_names().front(), kProcessSection, spec.key, param_text(spec.default_value), spec.range_text()});
-  return keys;
+  if (section == kProcessSection) {
+    for (const auto& spec : process_param_specs())
+      keys.push_back({stage_names().front(), kProcessSection, spec.key, param_text(spec.default_value), spec.range_text()});
+    return keys;
+  }
+  if (section == machine::kMachineSection) {
+    for (const auto& spec : machine::machine_param_specs())
+      keys.push_back({"path", machine::kMachineSection, spec.key, param_text(spec.default_value), spec.range_text()});
+    return keys;
+  }
+  return keys_of(section);
 }
 
 std::vector<std::string> sections() {
   std::vector<std::string> s = stage_names();
   s.push_back(kProcessSection);
+  s.push_back(machine::kMachineSection);
   return s;
 }
 

@@ -5,11 +5,16 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
 #include "clear_axes.h"
+#include "cli.h"
+#include "error.h"
 #include "head_clearance.h"
+#include "machine.h"
+#include "printhead.h"
 #include "mesh_geometry.h"
 #include "path.h"
 #include "shapes.h"
@@ -30,10 +35,19 @@ TriangleMesh translated(TriangleMesh m, const Vec3& by) {
 // The axis tilted by `tilt` from +Z towards +X.
 Vec3 leaning(double tilt) { return {std::sin(tilt), 0, std::cos(tilt)}; }
 
-// The default head: tip radius 0.5 shrunk by 0.25, 30°, 10 mm. Its rim at the top has the
-// radius R(L) = 0.25 + 10 tan 30°.
-const path::HeadCone kHead;
-const double kTopRadius = 0.25 + 10 * std::tan(30 * kDeg);
+// The nozzle cone alone (tip radius 0.5, 30°, 10 mm), eroded by the tolerance 0.25: its top
+// cap at kTop = 9.75 mm up the axis, of radius 0.5 + 9.75 tan 30° - 0.25 / cos 30° (the side
+// moves in by 0.25 along its normal).
+machine::Printhead cone_only() {
+  machine::Printhead h;
+  h.block.reset();
+  h.carriage.reset();
+  return h;
+}
+const machine::HeadChecker kCone(cone_only(), machine::HeadCheckOptions{});
+const machine::BuildPlate kPlate;
+const double kTop = 9.75;
+const double kTopRadius = 0.5 + kTop * std::tan(30 * kDeg) - 0.25 / std::cos(30 * kDeg);
 
 // A printed column: disks of radius 3 stacked every 0.5 mm from z = 0 to 30 (layer surfaces,
 // as slice.h5 holds them), its axis at x = 3 + face so that its face nearest the origin is at
@@ -52,41 +66,44 @@ struct Column {
 
 }  // namespace
 
-// The cone's lowest point is on its tip rim or its top rim: with the tip h above a printed
-// plane (or the plate) and the axis tilted by t, the top rim dips to h + L cos t - R(L) sin t.
-// For h = 0.5 that crosses the plane at t = 61.4°; the tip rim (h - 0.25 sin t) never comes
-// within the resolution (0.1 mm) of it. Near the crossing the rim moves 0.2 mm a degree.
+// The eroded cone's lowest point is on its tip rim or its top rim: with the tip h above a
+// printed plane (or the plate) and the axis tilted by t, the top rim dips to
+// h + kTop cos t - kTopRadius sin t. For h = 0.5 that crosses the plane at t = 61.6°; the tip
+// rim never comes within the resolution (0.1 mm) of it. Near the crossing the rim moves 0.2 mm
+// a degree.
 TEST(Clearance, TiltedConeMeetsAPlaneAndThePlateWhereItsRimDipsUnderThem) {
   const double h = 0.5;
   const double crossing = [&] {  // solve h + L cos t = R(L) sin t
-    const double r = std::hypot(10.0, kTopRadius), phi = std::atan2(10.0, kTopRadius);
+    const double r = std::hypot(kTop, kTopRadius), phi = std::atan2(kTop, kTopRadius);
     return std::asin(h / r) + phi;
   }();
-  ASSERT_NEAR(crossing / kDeg, 61.4, 0.1);
+  ASSERT_NEAR(crossing / kDeg, 61.6, 0.1);
   const part::TriangleHierarchy plane(translated(test::disk(40, 40), Vec3(0, 0, 5)), 0);
-  const path::HeadClearance on_plane({&plane}, kHead), on_plate({}, kHead);
+  const path::HeadClearance on_plane({&plane}, kCone, kPlate), on_plate({}, kCone, kPlate);
   for (const double t : {0.0, 30.0, 55.0, crossing / kDeg - 1.5, crossing / kDeg + 1.5, 70.0, 85.0}) {
     const Vec3 a(std::sin(t * kDeg), 0, std::cos(t * kDeg));
     const bool clear = t * kDeg < crossing;
     EXPECT_EQ(on_plane.check(Vec3(0, 0, 5 + h), a), clear ? path::HeadHit::none : path::HeadHit::material) << t;
     EXPECT_EQ(on_plate.check(Vec3(0, 0, h), a), clear ? path::HeadHit::none : path::HeadHit::plate) << t;
   }
-  // A tip under the plane's surface: the tip disc itself is in the material.
-  EXPECT_EQ(on_plane.check(Vec3(0, 0, 4.8), Vec3::UnitZ()), path::HeadHit::material);
+  // A tip 0.4 mm under the plane's surface: the cone's bottom (eroded: 0.25 mm up) is in the
+  // material; 0.2 mm under it is a contact within the tolerance.
+  EXPECT_EQ(on_plane.check(Vec3(0, 0, 4.6), Vec3::UnitZ()), path::HeadHit::material);
+  EXPECT_EQ(on_plane.check(Vec3(0, 0, 4.8), Vec3::UnitZ()), path::HeadHit::none);
   // Nothing printed: the plane's hierarchy far below the head is not reached.
   EXPECT_EQ(on_plane.check(Vec3(0, 0, 30), leaning(40 * kDeg)), path::HeadHit::none);
 }
 
-// Beside the column whose face is 8 mm away, the cone tilted by β towards it reaches
-// L sin β + R(L) cos β towards it: 6.02 mm upright (clear), 10.2 mm at 30° (a hit); the largest
-// clear tilt towards it is where that reach is 8 mm: β = 12.2°.
+// Beside the column whose face is 8 mm away, the eroded cone tilted by β towards it reaches
+// kTop sin β + kTopRadius cos β towards it: 5.84 mm upright (clear), 9.93 mm at 30° (a hit); the
+// largest clear tilt towards it is where that reach is 8 mm: β = 13.8°.
 TEST(Clearance, ConeLeaningTowardsAColumnHitsItUprightIsClear) {
   const Column column(8.0);
-  const path::HeadClearance c(column.surfaces(), kHead);
+  const path::HeadClearance c(column.surfaces(), kCone, kPlate);
   const Vec3 tip(0, 0, 10);
-  const double r = std::hypot(10.0, kTopRadius), phi = std::atan2(kTopRadius, 10.0);
+  const double r = std::hypot(kTop, kTopRadius), phi = std::atan2(kTopRadius, kTop);
   const double largest = std::asin(8.0 / r) - phi;
-  ASSERT_NEAR(largest / kDeg, 12.2, 0.1);
+  ASSERT_NEAR(largest / kDeg, 13.8, 0.1);
   EXPECT_EQ(c.check(tip, Vec3::UnitZ()), path::HeadHit::none);
   EXPECT_EQ(c.check(tip, leaning(30 * kDeg)), path::HeadHit::material);
   EXPECT_EQ(c.check(tip, leaning(largest - 1.5 * kDeg)), path::HeadHit::none);
@@ -98,11 +115,11 @@ TEST(Clearance, ConeLeaningTowardsAColumnHitsItUprightIsClear) {
 }
 
 // The chooser's answer for a support direction leaning 30° towards the column: the clear axis
-// nearest to it is in the plane of the lean at the largest clear tilt, 17.8° from it (within
+// nearest to it is in the plane of the lean at the largest clear tilt, 16.2° from it (within
 // the candidate pattern's spacing), inside the HT cone (48.2°) about q' -> q.
 TEST(Clearance, NearestClearAxisInTheHtConeLeansBackFromTheColumn) {
   const Column column(8.0);
-  const path::HeadClearance c(column.surfaces(), kHead);
+  const path::HeadClearance c(column.surfaces(), kCone, kPlate);
   const path::AxisCone cone;
   const Vec3 tip(0, 0, 10), support = leaning(30 * kDeg);
   const auto pattern = path::cap_directions(cone.max_off_support, 3000);  // about 1.5° apart
@@ -110,8 +127,8 @@ TEST(Clearance, NearestClearAxisInTheHtConeLeansBackFromTheColumn) {
   ASSERT_TRUE(a);
   EXPECT_EQ(c.check(tip, *a), path::HeadHit::none);
   EXPECT_LE(path::angle_between(*a, support), cone.max_off_support + 1e-12);
-  const double r = std::hypot(10.0, kTopRadius), phi = std::atan2(kTopRadius, 10.0);
-  const double expected = 30 * kDeg - (std::asin(8.0 / r) - phi);  // 17.8°
+  const double r = std::hypot(kTop, kTopRadius), phi = std::atan2(kTopRadius, kTop);
+  const double expected = 30 * kDeg - (std::asin(8.0 / r) - phi);  // 16.2°
   EXPECT_NEAR(path::angle_between(*a, support) / kDeg, expected / kDeg, 2.0);
   EXPECT_LT(std::abs(a->y()), std::sin(4 * kDeg)) << "leans back in the plane of the lean: " << a->transpose();
   // The pattern: +Z first, then directions spread over the cap, none outside it.
@@ -154,10 +171,10 @@ Planned plan(const Layer& l, const path::HeadClearance* c) {
 }  // namespace
 
 // The layer beside the column (its face 10 mm from the layer's centre, 7 to 13 mm from its
-// points): upright axes are clear (reach 6.02 mm) and left as they are.
+// points): upright axes are clear (reach 5.84 mm) and left as they are.
 TEST(Clearance, UprightAxesBesideTheColumnAreClearAndUnchanged) {
   const Column column(10.0);
-  const path::HeadClearance c(column.surfaces(), kHead);
+  const path::HeadClearance c(column.surfaces(), kCone, kPlate);
   const Layer l = ring_layer(Vec3::UnitZ());
   const Planned with = plan(l, &c), without = plan(l, nullptr);
   ASSERT_EQ(with.passes.size(), without.passes.size());
@@ -170,11 +187,11 @@ TEST(Clearance, UprightAxesBesideTheColumnAreClearAndUnchanged) {
 }
 
 // The same layer printed with axes leaning 30° towards the column (q' -> q leans): the points
-// within 10.2 mm of its face hit it; the chosen axes are clear everywhere, inside the HT cone
+// within 9.9 mm of its face hit it; the chosen axes are clear everywhere, inside the HT cone
 // about q' -> q, and those of the points farther than the reach are the paper's.
 TEST(Clearance, LeaningAxesBesideTheColumnAreTurnedClear) {
   const Column column(10.0);
-  const path::HeadClearance c(column.surfaces(), kHead);
+  const path::HeadClearance c(column.surfaces(), kCone, kPlate);
   const Vec3 lean = leaning(30 * kDeg);
   const Layer l = ring_layer(lean);
   const Planned without = plan(l, nullptr);
@@ -201,7 +218,7 @@ TEST(Clearance, LeaningAxesBesideTheColumnAreTurnedClear) {
 // cone, no axis is clear: every point is reported unresolved, by name, and keeps the paper's axis.
 TEST(Clearance, NoClearAxisInTheConeIsReportedUnresolved) {
   const part::TriangleHierarchy roof(translated(test::disk(40, 40), Vec3(0, 0, 13)), 0);
-  const path::HeadClearance c({&roof}, kHead);
+  const path::HeadClearance c({&roof}, kCone, kPlate);
   const Layer l = ring_layer(Vec3::UnitZ());
   const Planned with = plan(l, &c), without = plan(l, nullptr);
   EXPECT_EQ(with.st.clearance.unresolved.size(), with.st.points);
@@ -212,4 +229,177 @@ TEST(Clearance, NoClearAxisInTheConeIsReportedUnresolved) {
   EXPECT_EQ(u.hit, path::HeadHit::material);
   EXPECT_EQ(u.position, with.passes[0].strokes[u.stroke].positions[u.point]);
   EXPECT_EQ(with.passes[0].strokes[0].axes, without.passes[0].strokes[0].axes);
+}
+
+// ---- The machine's printhead (common/machine): the whole head, sweeps, presets. ----
+
+namespace {
+
+// One point of material: what lies within r of c is it or nothing.
+class PointObstacle final : public machine::Obstacles {
+ public:
+  explicit PointObstacle(const Vec3& p) : p_(p) {}
+  machine::HeadHit within(const Vec3& c, double r) const override {
+    return (c - p_).norm() < r ? machine::HeadHit::material : machine::HeadHit::none;
+  }
+
+ private:
+  Vec3 p_;
+};
+
+// The first pose of a sweep of `steps` equal steps that hits, or -1.
+int first_hit(const machine::HeadChecker& c, const machine::HeadPose& a, const machine::HeadPose& b, int steps,
+              const machine::Obstacles& o) {
+  for (int s = 0; s <= steps; ++s)
+    if (c.check(machine::interpolate(a, b, double(s) / steps), o) != machine::HeadHit::none) return s;
+  return -1;
+}
+
+const machine::HeadChecker kWholeHead(machine::Printhead{}, machine::HeadCheckOptions{});
+
+}  // namespace
+
+// The default head swept about its axis: the heater block (20 x 12 mm, its centre 4 mm off the
+// axis) becomes the cylinder through its farthest corner, radius hypot(14, 6) = 15.23 mm, from
+// 10 to 20 mm up; the carriage a cylinder of 11.5 mm from 21 to 47 mm. Reach: the carriage's top
+// rim, hypot(47, 11.5) = 48.4 mm.
+TEST(Printhead, DefaultHeadSweptAboutItsAxis) {
+  const auto env = machine::swept_envelope(machine::Printhead{});
+  ASSERT_EQ(env.size(), 3u);
+  EXPECT_NEAR(env[0].r1, 0.5 + 10 * std::tan(30 * kDeg), 1e-12);
+  EXPECT_NEAR(env[1].r0, std::hypot(14.0, 6.0), 1e-12);
+  EXPECT_DOUBLE_EQ(env[1].z0, 10);
+  EXPECT_DOUBLE_EQ(env[1].z1, 20);
+  EXPECT_DOUBLE_EQ(env[2].r0, 11.5);
+  EXPECT_NEAR(kWholeHead.reach(), std::hypot(47.0, 11.5), 1e-12);
+  machine::Printhead bad;
+  bad.nozzle.length = 0;
+  EXPECT_THROW(machine::swept_envelope(bad), std::invalid_argument);
+}
+
+// A point 1 mm above the top of the eroded cone's reach but inside the swept block: the cone
+// alone is clear, the whole head hits. Points just inside and outside the block's eroded
+// cylinder (radius 15.23 - 0.25) bracket it to the resolution.
+TEST(Printhead, HeaterBlockIsPartOfTheHead) {
+  const machine::HeadPose up{Vec3::Zero(), Vec3::UnitZ()};
+  const double r = std::hypot(14.0, 6.0) - 0.25;
+  EXPECT_EQ(kWholeHead.check(up, PointObstacle(Vec3(r - 0.15, 0, 15))), machine::HeadHit::material);
+  EXPECT_EQ(kWholeHead.check(up, PointObstacle(Vec3(0, r - 0.15, 15))), machine::HeadHit::material);
+  EXPECT_EQ(kWholeHead.check(up, PointObstacle(Vec3(r + 0.05, 0, 15))), machine::HeadHit::none);
+  EXPECT_EQ(kCone.check(up, PointObstacle(Vec3(r - 0.15, 0, 15))), machine::HeadHit::none);
+  // Inside the cone, 0.3 mm from its side (deeper than the tolerance): a hit for both.
+  const double side = 0.5 + 5 * std::tan(30 * kDeg) - 0.3 / std::cos(30 * kDeg);
+  EXPECT_EQ(kCone.check(up, PointObstacle(Vec3(side, 0, 5))), machine::HeadHit::material);
+  // 0.2 mm into it (shallower than the tolerance 0.25, deeper than 0.25 - 0.1): clear.
+  const double shallow = 0.5 + 5 * std::tan(30 * kDeg) - 0.1 / std::cos(30 * kDeg);
+  EXPECT_EQ(kCone.check(up, PointObstacle(Vec3(shallow, 0, 5))), machine::HeadHit::none);
+}
+
+// A column of layers up to 30 mm, its face 10 mm from the tip at z = 10: the cone alone is
+// clear upright (its reach 5.84 mm), the whole head is not (the swept block reaches 15.0 mm
+// at 10-20 mm above the tip, where the column stands). A column only 14 mm high stays under
+// the block upright (its bottom 20.25 mm up); leaning 30° towards it the block's bottom cap
+// comes down to 12.6 mm over the column's far side (x = 16): a hit, which the cone (up to
+// x = 9.93) alone is not.
+TEST(Printhead, WholeHeadBesideAColumnHitsWhereTheConeAloneIsClear) {
+  const Column tall(10.0);
+  const path::HeadClearance cone(tall.surfaces(), kCone, kPlate), whole(tall.surfaces(), kWholeHead, kPlate);
+  const Vec3 tip(0, 0, 10);
+  EXPECT_EQ(cone.check(tip, Vec3::UnitZ()), path::HeadHit::none);
+  EXPECT_EQ(whole.check(tip, Vec3::UnitZ()), path::HeadHit::material);
+  std::vector<part::TriangleHierarchy> low;
+  for (int k = 0; k <= 28; ++k) low.emplace_back(translated(test::disk(3, 12), Vec3(13, 0, 0.5 * k)), 0);
+  std::vector<const part::TriangleHierarchy*> low_surfaces;
+  for (const auto& l : low) low_surfaces.push_back(&l);
+  const path::HeadClearance beside_low(low_surfaces, kWholeHead, kPlate);
+  EXPECT_EQ(beside_low.check(tip, Vec3::UnitZ()), path::HeadHit::none);
+  EXPECT_EQ(beside_low.check(tip, leaning(30 * kDeg)), path::HeadHit::material);
+  EXPECT_EQ(beside_low.check(tip, leaning(-30 * kDeg)), path::HeadHit::none);
+  const path::HeadClearance cone_low(low_surfaces, kCone, kPlate);
+  EXPECT_EQ(cone_low.check(tip, leaning(30 * kDeg)), path::HeadHit::none);
+}
+
+// The plate: a tilted axis dips the head under it. With the tip 2 mm up and the axis tilted by
+// t, the swept block's lowest rim (eroded: 10.25 mm up, radius 14.98) is at
+// 2 + 10.25 cos t - 14.98 sin t: under the plate beyond t = 40.7°, while the cone alone
+// (kTop, kTopRadius) stays above it up to 69.2°. Beyond the plate's edge nothing is hit.
+TEST(Printhead, TiltedHeadDipsUnderThePlate) {
+  const PointObstacle nothing(Vec3(1e6, 0, 0));
+  const double rb = std::hypot(14.0, 6.0) - 0.25, zb = 10.25;
+  const double block_crossing = std::asin(2 / std::hypot(zb, rb)) + std::atan2(zb, rb);
+  const double cone_crossing = std::asin(2 / std::hypot(kTop, kTopRadius)) + std::atan2(kTop, kTopRadius);
+  ASSERT_NEAR(block_crossing / kDeg, 40.7, 0.1);
+  ASSERT_NEAR(cone_crossing / kDeg, 69.2, 0.1);
+  const path::HeadClearance whole({}, kWholeHead, kPlate), cone({}, kCone, kPlate);
+  for (const double t : {0.0, 30.0, block_crossing / kDeg - 1, block_crossing / kDeg + 1, 60.0, 70.0}) {
+    SCOPED_TRACE(t);
+    const Vec3 tip(0, 0, 2), a = leaning(t * kDeg);
+    EXPECT_EQ(whole.check(tip, a), t * kDeg < block_crossing ? path::HeadHit::none : path::HeadHit::plate);
+    EXPECT_EQ(cone.check(tip, a), t * kDeg < cone_crossing ? path::HeadHit::none : path::HeadHit::plate);
+  }
+  machine::BuildPlate small;
+  small.radius = 20;
+  const path::HeadClearance beyond({}, kWholeHead, small);
+  EXPECT_EQ(beyond.check(Vec3(0, 0, 2), leaning(-60 * kDeg)), path::HeadHit::plate);      // the head over the plate
+  EXPECT_EQ(beyond.check(Vec3(-19, 0, 2), leaning(-60 * kDeg)), path::HeadHit::none);     // leaning out past its edge
+}
+
+// The sweep: the tip moving 20 mm under a point 5 mm up (inside the cone's middle, 3.1 mm wide
+// there), or the axis turning from -60° to +60° about the tip under it. Both end poses are
+// clear, a pose between them hits, and sweep_steps' spacing finds it: 40 steps for 20 mm
+// (0.5 mm each), reach · 120° / 0.5 mm for the turn.
+TEST(Printhead, SweepCatchesACollisionBothEndPosesMiss) {
+  const PointObstacle point(Vec3(0, 0, 5));
+  const machine::HeadPose a{Vec3(-10, 0, 0), Vec3::UnitZ()}, b{Vec3(10, 0, 0), Vec3::UnitZ()};
+  EXPECT_EQ(kWholeHead.check(a, point), machine::HeadHit::none);
+  EXPECT_EQ(kWholeHead.check(b, point), machine::HeadHit::none);
+  const int steps = kWholeHead.sweep_steps(a, b, 0.25);
+  EXPECT_EQ(steps, 40);
+  EXPECT_GT(first_hit(kWholeHead, a, b, steps, point), 0);
+  EXPECT_EQ(first_hit(kWholeHead, a, b, 1, point), -1) << "the ends alone miss it";
+
+  const PointObstacle above(Vec3(0, 0, 8));
+  const machine::HeadPose l{Vec3::Zero(), leaning(-60 * kDeg)}, r{Vec3::Zero(), leaning(60 * kDeg)};
+  EXPECT_EQ(kCone.check(l, above), machine::HeadHit::none);
+  EXPECT_EQ(kCone.check(r, above), machine::HeadHit::none);
+  const int turn = kCone.sweep_steps(l, r, 0.25);
+  EXPECT_EQ(turn, static_cast<int>(std::ceil(kCone.reach() * 120 * kDeg / 0.5)));
+  EXPECT_GT(first_hit(kCone, l, r, turn, above), 0);
+  EXPECT_EQ(first_hit(kCone, l, r, 1, above), -1);
+}
+
+// Presets: bc-table (the default) and ac-table parse into their kinematics; keys adjust them;
+// a robot preset is refused (exit 2, one line saying so), as is a bad key, by --check-params.
+TEST(Machine, PresetsParseAndRobotsAreRefused) {
+  const auto machine_of = [](const std::vector<std::string>& sets) {
+    return machine::machine_from(machine::resolve_machine_params(load_pipeline({}, sets)));
+  };
+  const machine::Machine bc = machine_of({});
+  EXPECT_EQ(bc.preset, "bc-table");
+  EXPECT_EQ(bc.table.kinematics, "bc");
+  EXPECT_EQ(bc.table.tilt_letter, "B");
+  EXPECT_NEAR(bc.table.max_tilt(), 120 * kDeg, 1e-12);
+  ASSERT_TRUE(bc.head.block && bc.head.carriage);
+  const machine::Machine ac = machine_of({"machine.preset=ac-table", "machine.tilt_limits_deg=[-30, 100]"});
+  EXPECT_EQ(ac.table.kinematics, "ac");
+  EXPECT_EQ(ac.table.tilt_letter, "A");
+  EXPECT_NEAR(ac.table.max_tilt(), 100 * kDeg, 1e-12);
+  const machine::Machine none = machine_of({"machine.kinematics=none", "machine.block=false", "machine.plate_shape=rectangle"});
+  EXPECT_EQ(none.table.kinematics, "none");
+  EXPECT_FALSE(none.head.block);
+  EXPECT_EQ(none.plate.shape, machine::BuildPlate::Shape::rectangle);
+  EXPECT_NEAR(none.plate.distance(Vec3(150, 0, 5)), std::hypot(50.0, 5.0), 1e-12);
+
+  for (const std::string robot : {"ur5-part", "ur5e-tool", "ur10e-tool", "kuka-kr6-tool", "abb-irb1200-tool"}) {
+    EXPECT_THROW(machine_of({"machine.preset=" + robot}), InputError);
+    for (const std::string stage : {"isolayer-path", "isolayer-post", "isolayer-verify"}) {
+      const test::Run r = test::run_program(stage, {"--check-params", "--set", "machine.preset=" + robot});
+      EXPECT_EQ(r.status, kExitBadInput) << stage << " " << robot;
+      EXPECT_NE(r.err.find("robot presets are not implemented yet"), std::string::npos) << r.err;
+      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    }
+  }
+  const test::Run bad = test::run_program("isolayer-path", {"--check-params", "--set", "machine.carriage_span_mm=[30, 20]"});
+  EXPECT_EQ(bad.status, kExitBadInput);
+  EXPECT_NE(bad.err.find("machine.carriage_span_mm"), std::string::npos) << bad.err;
 }

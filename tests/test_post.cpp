@@ -38,7 +38,7 @@ Vec3 axis_at(double tilt, double azimuth) {
   return {std::sin(tilt) * std::cos(azimuth), std::sin(tilt) * std::sin(azimuth), std::cos(tilt)};
 }
 
-MachineOptions machine(TableKind kind) {
+MachineOptions table_machine(TableKind kind) {
   MachineOptions m;
   m.kind = kind;
   m.tilt_center = {3, -7, -60};
@@ -104,7 +104,7 @@ TEST(Kinematics, InverseThenForwardGivesThePoseBackOnRandomPoses) {
   std::uniform_real_distribution<double> u(0, 1);
   for (TableKind kind : {TableKind::BC, TableKind::AC})
     for (int direction : {1, -1}) {
-      MachineOptions m = machine(kind);
+      MachineOptions m = table_machine(kind);
       m.tilt_direction = direction;
       m.rotary_direction = -direction;
       std::optional<JointPose> previous;
@@ -125,7 +125,7 @@ TEST(Kinematics, InverseThenForwardGivesThePoseBackOnRandomPoses) {
 }
 
 TEST(Kinematics, OfTheTwoSolutionsTheNearerOneIsTaken) {
-  const MachineOptions m = machine(TableKind::BC);
+  const MachineOptions m = table_machine(TableKind::BC);
   const ToolPose pose{Vec3(10, 0, 5), axis_at(30 * kDeg, 0.3)};
   // The B-C solutions are (B, C) = (-30°, -0.3) and (30°, π - 0.3).
   JointPose near_negative;
@@ -146,7 +146,7 @@ TEST(Kinematics, OfTheTwoSolutionsTheNearerOneIsTaken) {
 
 TEST(Kinematics, NearVerticalTheRotaryAxisIsHeld) {
   for (TableKind kind : {TableKind::BC, TableKind::AC}) {
-    const MachineOptions m = machine(kind);
+    const MachineOptions m = table_machine(kind);
     JointPose previous;
     previous.rotary = 1.234;
     previous.tilt = 0.01;
@@ -171,7 +171,7 @@ TEST(Kinematics, NearVerticalTheRotaryAxisIsHeld) {
 
 TEST(Kinematics, RotaryAxisStaysContinuousOverFullTurns) {
   for (TableKind kind : {TableKind::BC, TableKind::AC}) {
-    const MachineOptions m = machine(kind);
+    const MachineOptions m = table_machine(kind);
     std::optional<JointPose> previous;
     double first = 0, last = 0;
     for (int i = 0; i <= 720; ++i) {  // two full turns of the axis about Z, 1° apart
@@ -191,7 +191,7 @@ TEST(Kinematics, RotaryAxisStaysContinuousOverFullTurns) {
 }
 
 TEST(Kinematics, RotaryLimitsPickTheTurnInsideThem) {
-  MachineOptions m = machine(TableKind::BC);
+  MachineOptions m = table_machine(TableKind::BC);
   m.rotary_min = -kPi;
   m.rotary_max = kPi;
   std::optional<JointPose> previous;
@@ -659,7 +659,7 @@ double last_feed(const std::string& text) {
 TEST(MachineCode, InverseTimeFeedOfAKnownMove) {
   // 10 mm at 600 mm/min take one second: G93's F is 1 / (1/60 min) = 60.
   MachineCodeOptions o;
-  o.machine = machine(TableKind::BC);
+  o.machine = table_machine(TableKind::BC);
   o.inverse_time = true;
   const auto moves = one_move(Vec3(0, 0, 1), Vec3::UnitZ(), Vec3(10, 0, 1), Vec3::UnitZ(), 600);
   const MachineCode code = write_machine_gcode(moves, o, GStarSetup{});
@@ -675,7 +675,7 @@ TEST(MachineCode, PlainFeedIsCompensatedForTheTableMotion) {
   // The tip moves 10 mm while the table tilts by 20°: the machine's linear axes travel farther
   // than 10 mm (the part swings about the tilt axis 60 mm below), and F must make that take as long as 10 mm at 600 mm/min.
   MachineCodeOptions o;
-  o.machine = machine(TableKind::BC);
+  o.machine = table_machine(TableKind::BC);
   o.tolerance = 1e3;  // one line, so the F is that of the whole move
   const auto moves = one_move(Vec3(0, 0, 1), Vec3::UnitZ(), Vec3(10, 0, 1), axis_at(20 * kDeg, 0), 600);
   const MachineCode code = write_machine_gcode(moves, o, GStarSetup{});
@@ -688,7 +688,7 @@ TEST(MachineCode, PlainFeedIsCompensatedForTheTableMotion) {
 
 TEST(MachineCode, MovesAreSubdividedToKeepTheTipOnTheSegment) {
   MachineCodeOptions o;
-  o.machine = machine(TableKind::AC);
+  o.machine = table_machine(TableKind::AC);
   const auto moves = one_move(Vec3(30, 20, 1), axis_at(5 * kDeg, 0.5), Vec3(40, 20, 1), axis_at(45 * kDeg, 2.0), 600);
   const MachineCode code = write_machine_gcode(moves, o, GStarSetup{});
   EXPECT_GT(code.added_by_subdivision, 3u);
@@ -702,7 +702,7 @@ TEST(MachineCode, MovesAreSubdividedToKeepTheTipOnTheSegment) {
 
 TEST(MachineCode, APoseBeyondALimitStopsWithTheLayerAndMove) {
   MachineCodeOptions o;
-  o.machine = machine(TableKind::BC);
+  o.machine = table_machine(TableKind::BC);
   o.machine.tilt_min = -30 * kDeg;
   o.machine.tilt_max = 30 * kDeg;
   o.source = "print.gcode";
@@ -731,7 +731,7 @@ TEST(MachineCode, ReplayOfAWholeDomeReproducesTheGStarCode) {
   for (TableKind kind : {TableKind::BC, TableKind::AC})
     for (bool g93 : {false, true}) {
       MachineCodeOptions o;
-      o.machine = machine(kind);
+      o.machine = table_machine(kind);
       o.inverse_time = g93;
       const MachineCode code = write_machine_gcode(written, o, GStarSetup{});
       const ReplayReport r = replay_machine_gcode(code.text, written, o.machine);

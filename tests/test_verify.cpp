@@ -202,6 +202,96 @@ TEST(Verify, LeaningAxisBesideAColumnHitsAndVerticalIsClear) {
   }
 }
 
+namespace {
+// The axis tilted by `deg` from +Z towards +X (negative: towards -X).
+Eigen::Vector3d leaning(double deg) { return {std::sin(deg * kPi / 180), 0, std::cos(deg * kPi / 180)}; }
+
+VerifyOptions cone_only() {
+  VerifyOptions o = options();
+  o.head.block.reset();
+  o.head.carriage.reset();
+  return o;
+}
+}  // namespace
+
+// A travel over a ridge (x in [-1, 1], 5 mm high) at 9 mm, the axis leaning 60° along the
+// travel: the tip passes 4 mm over the ridge and the cone's lowest side (9.75 cos 60° -
+// 5.84 sin 60° = -0.18 mm below the tip) too, but the swept heater block's bottom rim (10.25 mm
+// up the axis, radius 14.98 mm) is 7.85 mm below the tip, 16.4 mm ahead of it: over the ridge
+// while the tip is 12.6 to 17.4 mm before it, where the block's bottom cap is in the ridge.
+TEST(Verify, TravelOverARidgeClearsTheTipAndTheConeNotTheHeaterBlock) {
+  const TriangleMesh part = test::box(-1, -10, 0, 1, 10, 5);
+  PlanBuilder plan;
+  for (int k = 0; k < 10; ++k) {
+    plan.layer((k + 1) * kLayer);
+    for (const double x : {-0.5, 0.5}) {
+      plan.travel({x, -9.5, (k + 1) * kLayer});
+      plan.print({x, 9.5, (k + 1) * kLayer}, kLayer);
+    }
+  }
+  plan.layer(100);
+  plan.travel({0.5, 9.5, 30});
+  plan.travel({-25, 0, 30});
+  plan.travel({-25, 0, 30}, leaning(60));  // the table tilts in place
+  plan.travel({-25, 0, 9}, leaning(60));
+  plan.travel({10, 0, 9}, leaning(60));    // the leg over the ridge
+  const VerifyResult whole = verify_plan(plan.moves, part, options());
+  EXPECT_EQ(whole.material_collisions, 1u);
+  EXPECT_EQ(whole.plate_collisions, 0u);
+  ASSERT_EQ(whole.collisions.at.size(), 1u);
+  EXPECT_LE(std::abs(whole.collisions.at.front().x()), 1.0) << "in the ridge";
+  EXPECT_FALSE(whole.passed());
+  const VerifyResult cone = verify_plan(plan.moves, part, cone_only());
+  EXPECT_EQ(cone.material_collisions + cone.plate_collisions, 0u);
+  EXPECT_GT(whole.head_poses, whole.head_moves) << "long legs are checked at several poses";
+}
+
+// Material of the block being printed counts once the nozzle has left it: line A, then in the
+// same block line B 3 mm beside it, the axis leaning 65° towards A: the cone's lower side
+// (s cos 65° - (0.21 + 0.58 s) sin 65° below the tip) is 0.44 mm under the tip over A, in A's
+// bead. Leaning away the same cone is clear: B's own bead under the tip is the one being laid.
+TEST(Verify, StrokesOfTheCurrentBlockAlreadyPrintedCountTheBeadBeingLaidDoesNot) {
+  const TriangleMesh part = test::box(-0.5, -5, 0, 3.5, 5, 3.5);
+  for (const double lean : {-65.0, 65.0}) {
+    SCOPED_TRACE(lean);
+    PlanBuilder plan;
+    const double z = 3.5;
+    plan.layer(z);
+    plan.travel({0, -5, z});
+    plan.print({0, 5, z}, kLayer);
+    plan.travel({0, 5, 20});
+    plan.travel({3, -5, 20}, leaning(lean));
+    plan.travel({3, -5, z}, leaning(lean));
+    plan.print({3, 5, z}, kLayer, leaning(lean));
+    const VerifyResult r = verify_plan(plan.moves, part, cone_only());
+    EXPECT_EQ(r.plate_collisions, 0u);
+    if (lean < 0) {
+      EXPECT_GT(r.material_collisions, 0u);
+      EXPECT_LE(std::abs(r.collisions.at.front().x()), 0.5) << "in line A";
+    } else {
+      EXPECT_EQ(r.material_collisions, 0u);
+    }
+  }
+}
+
+// A travel leg straight through a printed post whose two end poses are clear: the sweep finds it.
+TEST(Verify, SweepFindsATravelThroughAPostWhoseEndsAreClear) {
+  const TriangleMesh part = test::cylinder(2, 10, 64, 4);
+  PlanBuilder plan;
+  for (int k = 0; k < 20; ++k) {
+    plan.layer((k + 1) * kLayer);
+    plan.disk(2, (k + 1) * kLayer, kLayer);
+  }
+  plan.layer(100);
+  plan.travel({0, 0, 40});
+  plan.travel({-20, 0, 40});
+  plan.travel({-20, 0, 5});  // beside the post, clear of it
+  plan.travel({20, 0, 5});   // through it
+  const VerifyResult r = verify_plan(plan.moves, part, cone_only());
+  EXPECT_EQ(r.material_collisions, 1u);
+  EXPECT_LE(std::abs(r.collisions.at.front().x()), 2.0);
+}
+
 TEST(SolidColumns, CylinderInteriorIsInsideTheRadius) {
   const TriangleMesh part = test::cylinder(5, 4, 512, 2);
   const GridFrame f = frame_around({-6, -6, -1}, {6, 6, 5}, 0.25, 0, 1u << 24);

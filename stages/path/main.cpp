@@ -11,6 +11,7 @@
 
 #include "error.h"
 #include "log.h"
+#include "machine.h"
 #include "parallel_each.h"
 #include "path.h"
 #include "path_io.h"
@@ -31,26 +32,19 @@ std::vector<ParamSpec> path_params() {
                             "arc by which each ring's start moves along from the previous ring's end (default: process.step_over_mm)"),
       integer_param("smoothing_points", 2, 0, 50, "axes averaged either side of a point (Fig. 15: 2)"),
       number_param("heat_time_factor", 1.0, 0.0, 100.0, "", "heat method diffusion time t = factor · h² for the in-layer distance", true),
-      number_param("max_tilt_deg", 120.0, 0.0, 180.0, "deg",
-                   "largest nozzle-axis tilt from vertical the machine reaches (default 120, post.tilt_limits_deg's "
-                   "default): axes beyond it are steered back within it and within the HT cone acos(1 / process.ht_threshold) "
-                   "about q' -> q, or refused with an error naming the point",
-                   true),
+      optional_number_param("max_tilt_deg", 0.0, 180.0, "deg",
+                            "largest nozzle-axis tilt from vertical (default: what machine.tilt_limits_deg reach, either "
+                            "sign): axes beyond it are steered back within it and within the HT cone acos(1 / "
+                            "process.ht_threshold) about q' -> q, or refused with an error naming the point",
+                            true),
       bool_param("head_clearance", true,
-                 "choose each axis for head clearance: where the head (the cone path.head_*) would meet material printed "
-                 "before the layer patch or the plate, the nearest axis inside the HT cone about q' -> q that keeps it clear"),
-      number_param("head_tip_radius_mm", 0.5, 0.0, 100.0, "mm", "radius of the nozzle cone at the tip", true),
-      number_param("head_half_angle_deg", 30.0, 0.0, 89.0, "deg", "half-angle of the nozzle cone"),
-      number_param("head_length_mm", 10.0, 0.0, 1000.0, "mm", "length of the nozzle cone along the axis", true),
-      number_param("head_tolerance_mm", 0.25, 0.0, 10.0, "mm",
-                   "the cone's tip radius is shrunk by this: closer contact is not a collision (verify.collision_tolerance_mm)"),
-      number_param("head_resolution_mm", 0.1, 0.0, 10.0, "mm",
-                   "a collision shallower than this may be reported where there is none; none deeper is missed", true),
+                 "choose each axis for head clearance: where the machine's printhead ([machine]) would meet material "
+                 "printed before the layer patch or the plate, the nearest axis inside the HT cone about q' -> q that keeps it clear"),
       integer_param("axis_candidates", 60, 1, 100000, "supported axes tried per point whose head is not clear"),
   };
 }
 
-path::PathOptions options_from(const StageContext& ctx) {
+path::PathOptions options_from(const StageContext& ctx, const machine::Machine& m) {
   path::PathOptions o;
   o.step_over = ctx.process.number("step_over_mm");
   o.tau_min = ctx.process.number("tau_min_mm");
@@ -61,21 +55,13 @@ path::PathOptions options_from(const StageContext& ctx) {
   o.order.link_max = ctx.params.optional_number("link_max_mm").value_or(2 * o.step_over);
   o.order.seam_shift = ctx.params.optional_number("seam_shift_mm").value_or(o.step_over);
   o.geodesics.time_factor = ctx.params.number("heat_time_factor");
-  o.axis_cone.max_tilt = ctx.params.number("max_tilt_deg") * M_PI / 180;
+  const auto max_tilt = ctx.params.optional_number("max_tilt_deg");
+  o.axis_cone.max_tilt = max_tilt ? *max_tilt * M_PI / 180 : m.table.max_tilt();
   o.axis_cone.max_off_support = std::acos(std::min(1.0, 1 / ctx.process.number("ht_threshold")));  // HT <= 1: along q' -> q only
   o.axis_candidates = static_cast<int>(ctx.params.integer("axis_candidates"));
   return o;
 }
 
-path::HeadCone head_from(const StageContext& ctx) {
-  path::HeadCone h;
-  h.tip_radius = ctx.params.number("head_tip_radius_mm");
-  h.half_angle = ctx.params.number("head_half_angle_deg") * M_PI / 180;
-  h.length = ctx.params.number("head_length_mm");
-  h.tolerance = ctx.params.number("head_tolerance_mm");
-  h.resolution = ctx.params.number("head_resolution_mm");
-  return h;
-}
 
 // Where the nozzle is taken to come from for a patch: a point circling the patch's centroid
 // by the golden angle from one print position to the next, so that the outer rings' seams
@@ -89,7 +75,8 @@ Eigen::Vector3d approach_point(const TriangleMesh& mesh, int order) {
 
 // The path report's clearance figures and the report's `collision` key (DESIGN.md: checked,
 // repaired, unresolved), the unresolved points named (at most 100, in print order).
-void clearance_report(const std::vector<path::PatchStatistics>& st, bool enabled, nlohmann::json& j) {
+// Returns the line naming the first unresolved point (empty: none).
+std::string clearance_report(const std::vector<path::PatchStatistics>& st, bool enabled, bool accepted, nlohmann::json& j) {
   path::ClearanceFigures t;
   for (const auto& s : st) {
     t.checked += s.clearance.checked, t.changed += s.clearance.changed, t.queries += s.clearance.queries;
@@ -115,16 +102,18 @@ void clearance_report(const std::vector<path::PatchStatistics>& st, bool enabled
                             {"unresolved", t.unresolved.size()},
                             {"unresolved_points", named},
                             {"queries", t.queries}};
-  j["collision"] = {{"checked", t.checked}, {"repaired", t.changed}, {"unresolved", t.unresolved.size()}};
-  if (!t.unresolved.empty()) {
-    const path::UnresolvedAxis& u = t.unresolved.front();
-    log_line("warning: " + std::to_string(t.unresolved.size()) + " of " + std::to_string(t.checked) +
+  j["collision"] = {{"checked", t.checked},
+                     {"repaired", t.changed},
+                     {"unresolved", t.unresolved.size()},
+                     {"accepted", accepted && !t.unresolved.empty()}};
+  if (t.unresolved.empty()) return {};
+  const path::UnresolvedAxis& u = t.unresolved.front();
+  return std::to_string(t.unresolved.size()) + " of " + std::to_string(t.checked) +
              " points have no supported nozzle axis keeping the head clear; the first: layer " + std::to_string(u.order) +
              ", patch " + std::to_string(u.patch) + ", pass " + std::to_string(u.pass) + "/" + std::to_string(u.pass_count) +
              ", stroke " + std::to_string(u.stroke) + ", point " + std::to_string(u.point) + " at (" +
              std::to_string(u.position.x()) + ", " + std::to_string(u.position.y()) + ", " + std::to_string(u.position.z()) +
-             "), hitting " + (u.hit == path::HeadHit::plate ? "the plate" : "printed material"));
-  }
+         "), hitting " + (u.hit == path::HeadHit::plate ? "the plate" : "printed material");
 }
 
 nlohmann::json report(const std::vector<path::PatchStatistics>& st, const path::Toolpath& tp) {
@@ -159,7 +148,8 @@ nlohmann::json report(const std::vector<path::PatchStatistics>& st, const path::
 
 void run(const StageContext& ctx) {
   const slice::SliceLayers layers = slice::read_slice_layers(ctx.inputs.at(0));
-  const path::PathOptions o = options_from(ctx);
+  const machine::Machine m = machine::machine_from(ctx.also.at(machine::kMachineSection));
+  const path::PathOptions o = options_from(ctx, m);
   if (!(o.tau_min < o.tau_max)) throw InputError("process.tau_min_mm must be below process.tau_max_mm");
   const std::size_t n = layers.meshes.size();
   // Print order: by order position, then by patch index (stable for equal positions).
@@ -171,7 +161,7 @@ void run(const StageContext& ctx) {
   // order. A patch's head must clear every patch of an earlier level, and the other patches of
   // its own level too, since post chooses their order (nearest first).
   const bool clearance = ctx.params.boolean("head_clearance");
-  const path::HeadCone head = head_from(ctx);
+  const machine::HeadChecker head(m.head, m.check);
   std::vector<std::optional<part::TriangleHierarchy>> printed(n);
   if (clearance)
     parallel_each(
@@ -192,7 +182,7 @@ void run(const StageContext& ctx) {
           std::vector<const part::TriangleHierarchy*> before;
           for (std::size_t m = 0; m < n && layers.order[by_order[m]] <= layers.order[i]; ++m)
             if (m != k && printed[m]) before.push_back(&*printed[m]);
-          head_clearance.emplace(std::move(before), head);
+          head_clearance.emplace(std::move(before), head, m.plate);
         }
         path::LayerPatchView view{layers.order[i], layers.delta[i], static_cast<int>(i), &layers.meshes[i],
                                   &layers.on_boundary[i], &layers.support[i], layers.order[i] == first_order,
@@ -206,11 +196,18 @@ void run(const StageContext& ctx) {
   for (auto& passes : planned)
     for (auto& p : passes) tp.passes.push_back(std::move(p));
   nlohmann::json j = report(stats, tp);
-  clearance_report(stats, clearance, j);
+  const std::string unresolved = clearance_report(stats, clearance, m.accept_collisions, j);
   log_line(std::to_string(tp.passes.size()) + " passes, " + std::to_string(j["path"]["strokes"].get<std::size_t>()) +
            " strokes, " + std::to_string(j["path"]["points"].get<std::size_t>()) + " points, " +
            std::to_string(static_cast<long>(j["path"]["length_mm"].get<double>())) + " mm");
   path::write_path(ctx.output, tp, j.dump(), ctx.provenance());
+  if (unresolved.empty()) return;
+  if (m.accept_collisions) {
+    log_line("warning: the head collides and the plan is kept (machine.accept_collisions = true): " + unresolved);
+    return;
+  }
+  throw PlanRejected(ctx.output.string() + ": the head cannot be kept clear (machine.accept_collisions=true keeps the plan anyway): " +
+                     unresolved);
 }
 
 }  // namespace
@@ -218,5 +215,5 @@ void run(const StageContext& ctx) {
 int main(int argc, char** argv) {
   return stage_main(argc, argv,
                     {"path", "Contour-parallel multi-axis toolpaths with nozzle axes and material feed (Section 3, Eq. 12)",
-                     {"SLICE.h5"}, path_params(), run});
+                     {"SLICE.h5"}, path_params(), run, {{machine::kMachineSection, machine::machine_param_specs()}}});
 }

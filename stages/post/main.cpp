@@ -43,7 +43,8 @@ void warn_unresolved(const post::TravelStats& t) {
 }
 
 void run(const StageContext& ctx) {
-  post::PostOptions o = post::options_from(ctx.params);
+  const machine::Machine m = machine::machine_from(ctx.also.at(machine::kMachineSection));
+  post::PostOptions o = post::options_from(ctx.params, m);
   o.travel.bead_width = ctx.process.number("step_over_mm");  // the strands of sub-layer passes
   const path::Toolpath toolpath = path::read_toolpath(ctx.inputs.at(0));
   const slice::SliceLayers layers = slice::read_slice_layers(ctx.inputs.at(1));
@@ -60,6 +61,7 @@ void run(const StageContext& ctx) {
 
 int main(int argc, char** argv) {
   const StageProgram program{"post", "G*-code (Section 3), machine G-code for a tilting-rotary table, and the report",
-                             {"PATH.h5", "SLICE.h5"}, post::param_specs(), run};
+                             {"PATH.h5", "SLICE.h5"}, post::param_specs(), run,
+                             {{machine::kMachineSection, machine::machine_param_specs()}}};
   return stage_main(argc, argv, program);
 }

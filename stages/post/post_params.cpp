@@ -10,43 +10,19 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180;
 
-// A [min, max] pair from a list parameter, checked.
-std::pair<double, double> limits(const Params& p, const std::string& key, std::size_t i = 0) {
-  const auto& l = p.list(key);
-  if (!(l[2 * i] < l[2 * i + 1])) throw InputError("post." + key + ": each minimum must be below its maximum");
-  return {l[2 * i], l[2 * i + 1]};
-}
-
-int direction(const Params& p, const std::string& key) {
-  const auto d = p.integer(key);
-  if (d == 0) throw InputError("post." + key + " must be 1 or -1");
-  return static_cast<int>(d);
-}
-
-Eigen::Vector3d vector3(const Params& p, const std::string& key) {
-  const auto& l = p.list(key);
-  return {l[0], l[1], l[2]};
-}
-
-MachineOptions machine_from(const Params& p) {
+// The table post writes the machine file for, from the machine's one description.
+MachineOptions machine_from(const machine::TableAxes& t) {
   MachineOptions m;
-  const std::string& kind = p.choice("kinematics");
-  m.kind = kind == "ac" ? TableKind::AC : TableKind::BC;
-  const std::string tilt = p.choice("tilt_letter") == "auto" ? (kind == "ac" ? "A" : "B") : p.choice("tilt_letter");
-  const std::string& rotary = p.choice("rotary_letter");
-  if (tilt == rotary) throw InputError("post.tilt_letter and post.rotary_letter name the same axis " + tilt);
-  m.letters = "XYZ" + tilt + rotary;
-  m.tilt_center = vector3(p, "tilt_center_mm");
-  m.rotary_center = vector3(p, "rotary_center_mm");
-  std::tie(m.tilt_min, m.tilt_max) = limits(p, "tilt_limits_deg");
-  std::tie(m.rotary_min, m.rotary_max) = limits(p, "rotary_limits_deg");
-  m.tilt_min *= kDeg, m.tilt_max *= kDeg, m.rotary_min *= kDeg, m.rotary_max *= kDeg;
-  for (std::size_t k = 0; k < 3; ++k)
-    std::tie(m.linear_min[static_cast<Eigen::Index>(k)], m.linear_max[static_cast<Eigen::Index>(k)]) =
-        limits(p, "linear_limits_mm", k);
-  m.tilt_direction = direction(p, "tilt_direction");
-  m.rotary_direction = direction(p, "rotary_direction");
-  m.singular_angle = p.number("singular_deg") * kDeg;
+  m.kind = t.kinematics == "ac" ? TableKind::AC : TableKind::BC;
+  m.letters = "XYZ" + t.tilt_letter + t.rotary_letter;
+  m.tilt_center = t.tilt_center;
+  m.rotary_center = t.rotary_center;
+  m.tilt_min = t.tilt_min_deg * kDeg, m.tilt_max = t.tilt_max_deg * kDeg;
+  m.rotary_min = t.rotary_min_deg * kDeg, m.rotary_max = t.rotary_max_deg * kDeg;
+  m.linear_min = t.linear_min, m.linear_max = t.linear_max;
+  m.tilt_direction = t.tilt_direction;
+  m.rotary_direction = t.rotary_direction;
+  m.singular_angle = t.singular_deg * kDeg;
   return m;
 }
 
@@ -75,18 +51,6 @@ std::vector<ParamSpec> param_specs() {
       number_param("fan_percent", 100, 0, 100, "%", "part cooling fan from the second print position on"),
       bool_param("home", true, "home the machine (G28) in the start sequence"),
       number_param("prime_mm", 5, 0, 100, "mm", "filament primed before the first move"),
-      choice_param("kinematics", "bc", {"bc", "ac", "none"},
-                   "machine G-code for a B-C or A-C tilting-rotary table (print.<kinematics>.gcode), or none"),
-      choice_param("tilt_letter", "auto", {"auto", "A", "B", "U", "V", "W"}, "letter of the tilting axis (auto: B for bc, A for ac)"),
-      choice_param("rotary_letter", "C", {"C", "A", "B", "U", "V", "W"}, "letter of the rotary (table) axis"),
-      list_param("tilt_limits_deg", {-120, 120}, 2, "deg", "tilting axis limits [min, max] as the controller counts"),
-      list_param("rotary_limits_deg", {-36000, 36000}, 2, "deg", "rotary axis limits [min, max]"),
-      list_param("linear_limits_mm", {-1000, 1000, -1000, 1000, -1000, 1000}, 6, "mm", "X, Y, Z limits [min, max] each"),
-      integer_param("tilt_direction", 1, -1, 1, "1, or -1 where the tilting axis turns the other way"),
-      integer_param("rotary_direction", 1, -1, 1, "1, or -1 where the rotary axis turns the other way"),
-      list_param("tilt_center_mm", {0, 0, 0}, 3, "mm", "a point on the tilting axis, part frame at zero angles"),
-      list_param("rotary_center_mm", {0, 0, 0}, 3, "mm", "a point on the rotary axis, part frame at zero angles"),
-      number_param("singular_deg", 1.0, 0, 45, "deg", "within this of vertical the rotary axis is held, not spun"),
       number_param("tolerance_mm", 0.01, 0, 10, "mm", "largest tip deviation from a straight move (moves are subdivided)", true),
       bool_param("inverse_time", false, "inverse-time feed (G93) instead of tip-speed-compensated F"),
       number_param("rotary_feed_deg_min", 3600, 0, 1e6, "deg/min", "speed of moves that only turn the table", true),
@@ -94,7 +58,7 @@ std::vector<ParamSpec> param_specs() {
   };
 }
 
-PostOptions options_from(const Params& p) {
+PostOptions options_from(const Params& p, const machine::Machine& machine) {
   PostOptions o;
   TravelOptions& t = o.travel;
   t.print_feed = p.number("print_feed_mm_min");
@@ -116,11 +80,11 @@ PostOptions options_from(const Params& p) {
   s.fan_percent = p.number("fan_percent");
   s.home = p.boolean("home");
   s.prime_mm = p.number("prime_mm");
-  o.kinematics = p.choice("kinematics");
+  o.kinematics = machine.table.kinematics;
   o.replay = p.boolean("replay_check");
   if (o.kinematics != "none") {
     MachineCodeOptions m;
-    m.machine = machine_from(p);
+    m.machine = machine_from(machine.table);
     m.tolerance = p.number("tolerance_mm");
     m.inverse_time = p.boolean("inverse_time");
     m.travel_feed = o.travel_feed;

@@ -1,11 +1,12 @@
 #pragma once
 // The [post] parameters: printing and travel, the printer's start and end, and the 5-axis
-// machine the machine G-code is made for.
+// table the machine G-code is made for (described in [machine]).
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "gstar_code.h"
+#include "machine.h"
 #include "machine_gcode.h"
 #include "params.h"
 #include "travel.h"
@@ -23,7 +24,9 @@ struct PostOptions {
   bool replay = true;                      // check the machine file by forward kinematics
 };
 
-// Throws InputError for values that the ranges alone cannot rule out.
-PostOptions options_from(const Params& post);
+// @param post    the [post] parameters
+// @param machine the machine ([machine]): its table is the machine file's, its head the travels'
+// @throw InputError for values that the ranges alone cannot rule out
+PostOptions options_from(const Params& post, const machine::Machine& machine);
 
 }  // namespace isolayer::post

@@ -95,7 +95,14 @@ std::vector<std::string> summary_lines(const nlohmann::json& r) {
 
 std::optional<std::string> plan_rejection(const nlohmann::json& r, const std::filesystem::path& dir) {
   const auto& v = at(r, "verify");
-  if (!v.is_object() || v.value("verdict", std::string()) != "fail" || v.value("accepted", false)) return std::nullopt;
+  if (!v.is_object() || v.value("verdict", std::string()) != "fail" || v.value("accepted", false)) {
+    // The path's points that no supported axis keeps the head clear of (path.h5's collision key).
+    const auto& c = at(r, "collision");
+    if (!c.is_object() || c.value("unresolved", std::size_t{0}) == 0 || c.value("accepted", false)) return std::nullopt;
+    return (dir / "path.h5").string() + ": the head cannot be kept clear at " +
+           std::to_string(c.value("unresolved", std::size_t{0})) +
+           " points: do not print it (machine.accept_collisions=true keeps it anyway): path.clearance.unresolved_points in report.json";
+  }
   std::string why;
   for (const auto& f : v.value("failures", nlohmann::json::array())) why += "\n  - " + f.get<std::string>();
   return (dir / v.value("gcode", std::string("print.gcode"))).string() +

@@ -21,8 +21,9 @@ nlohmann::json report_fragment(const std::filesystem::path& artefact);
 // filament and estimated time, each when the report has it.
 std::vector<std::string> summary_lines(const nlohmann::json& report);
 
-// Why the plan must not be run, when its verification failed and was not accepted (the run
-// then ends with exit status 3), naming the G*-code in `dir`; nullopt otherwise.
+// Why the plan must not be run, when its verification failed and was not accepted, or the path
+// has points where no supported axis keeps the head clear and machine.accept_collisions is off
+// (the run then ends with exit status 3), naming the file in `dir`; nullopt otherwise.
 std::optional<std::string> plan_rejection(const nlohmann::json& report, const std::filesystem::path& dir);
 
 // Writes the report atomically (temporary file, then rename).

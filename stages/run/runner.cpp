@@ -14,6 +14,7 @@
 #include "hash.h"
 #include "log.h"
 #include "params.h"
+#include "machine.h"
 #include "process_params.h"
 #include "provenance.h"
 #include "report.h"
@@ -40,13 +41,13 @@ std::vector<std::string> common_args(const RunOptions& o) {
   return a;
 }
 
-// Every section of the pipeline file must belong to a stage or be [process].
+// Every section of the pipeline file must belong to a stage or be [process] or [machine].
 void check_sections(const PipelineConfig& config) {
-  std::set<std::string> known = {kProcessSection};
+  std::set<std::string> known = {kProcessSection, machine::kMachineSection};
   for (const auto& s : config.stages) known.insert(s.name);
   for (const auto& [section, _] : config.sections)
     if (!known.count(section))
-      throw InputError(config.source + ": unknown section [" + section + "] (not a stage of pipeline.stages, nor [process])");
+      throw InputError(config.source + ": unknown section [" + section + "] (not a stage of pipeline.stages, nor [process] or [machine])");
 }
 
 // Asks each stage to check its parameters before anything runs.
@@ -231,6 +232,7 @@ int run_pipeline(const RunOptions& o) {
     const PipelineConfig config = load_pipeline(o.pipeline, o.overrides);
     check_sections(config);
     (void)resolve_process_params(config);
+    const Params machine_params = machine::resolve_machine_params(config);
     std::error_code ec;
     if (!std::filesystem::is_regular_file(o.mesh, ec))
       throw InputError(o.mesh.string() + (std::filesystem::is_directory(o.mesh, ec) ? ": is a directory, not a mesh file"
@@ -291,6 +293,8 @@ int run_pipeline(const RunOptions& o) {
       report["params"][name] = s.params;
     }
     if (!stages.empty()) report["params"]["process"] = stages.front().process;
+    for (const auto& entry : machine_params.values())
+      std::visit([&](const auto& x) { report["params"]["machine"][entry.first] = x; }, entry.second);
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     timing["total"] = total;
     report["timing_s"] = timing;

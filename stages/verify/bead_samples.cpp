@@ -36,14 +36,17 @@ PlanSamples sample_plan(const std::vector<post::Move>& moves, const SamplingOpti
   bool have_pose = false;
   const auto block = [&] { return static_cast<std::int32_t>(out.blocks.size()) - 1; };
   const auto printed = [&] { return static_cast<std::int32_t>(out.beads.size()); };
-  // Poses of the head along a move from the current pose, at most head_spacing apart, its end included.
-  const auto head_poses = [&](const post::Move& m) {
-    const double length = (m.tip - tip).norm();
-    const int n = std::max(1, static_cast<int>(std::ceil(length / o.head_spacing)));
-    for (int s = 1; s <= n; ++s) {
-      const double t = double(s) / n;
-      out.poses.push_back({(1 - t) * tip + t * m.tip, blend(axis, m.axis, t), block()});
+  // Path length printed up to the end of each bead sample, for the bead being laid.
+  std::vector<double> printed_to;
+  const auto head_move = [&](const post::Move& m, bool print) {
+    HeadMove h{{tip, axis}, {m.tip, m.axis}, block(), printed(), print, m.line};
+    if (print && block() >= 0) {
+      // The samples ending within laying_mm behind the move's start are the bead being laid.
+      const double start = printed_to.empty() ? 0 : printed_to.back();
+      const auto first = std::upper_bound(printed_to.begin(), printed_to.end(), start - o.laying_mm);
+      h.before = std::max(out.blocks.back().first_sample, static_cast<std::int32_t>(first - printed_to.begin()));
     }
+    out.moves.push_back(h);
   };
   for (const post::Move& m : moves) {
     switch (m.kind) {
@@ -59,7 +62,7 @@ PlanSamples sample_plan(const std::vector<post::Move>& moves, const SamplingOpti
         e = m.e;
         break;
       case post::Move::Kind::Travel: {
-        if (have_pose) head_poses(m);
+        if (have_pose) head_move(m, false);
         tip = m.tip, axis = m.axis, have_pose = true;
         break;
       }
@@ -75,6 +78,7 @@ PlanSamples sample_plan(const std::vector<post::Move>& moves, const SamplingOpti
           out.print_length += length;
         }
         if (have_pose && de > 0 && length > 0) {
+          head_move(m, true);  // before its own samples: they are the bead it lays
           // Eq. 12 backwards: the thickness that this filament over this length at width s_d makes.
           const double thickness = volume_thickness(de * filament_area, o.bead_width, length);
           const int n = std::max(1, static_cast<int>(std::ceil(length / o.spacing)));
@@ -90,14 +94,14 @@ PlanSamples sample_plan(const std::vector<post::Move>& moves, const SamplingOpti
             b.length = length / n;
             b.block = block();
             out.beads.push_back(b);
+            printed_to.push_back((printed_to.empty() ? 0 : printed_to.back()) + b.length);
             for (const Eigen::Vector3d& p : {b.tip, Eigen::Vector3d(b.tip - thickness * b.axis)}) {
               out.lo = out.lo.cwiseMin(p - 0.5 * o.bead_width * Eigen::Vector3d::Ones());
               out.hi = out.hi.cwiseMax(p + 0.5 * o.bead_width * Eigen::Vector3d::Ones());
             }
           }
-          head_poses(m);
-        } else if (have_pose && length > 0) {
-          head_poses(m);  // a G1 move that deposits nothing moves the head like a travel
+        } else if (have_pose && (length > 0 || !m.axis.isApprox(axis))) {
+          head_move(m, false);  // a G1 move that deposits nothing moves the head like a travel
         }
         tip = m.tip, axis = m.axis, e = m.e, have_pose = true;
         break;

@@ -2,12 +2,14 @@
 // The beads a G*-code plan deposits, as the printer would run it: every print move cut into
 // short samples, each a box of the bead's width s_d across the path, its thickness τ along the
 // nozzle axis below the tip, τ recovered from the move's filament by Eq. 12
-// (ΔE = s_d · τ · Δs / (π r_m²)), and the poses of travel moves sampled for the head checks.
+// (ΔE = s_d · τ · Δs / (π r_m²)), and every move of the head (print moves and travel legs)
+// with the material printed before it, for the head checks.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
 
 #include "gstar_code.h"
+#include "printhead.h"
 
 namespace isolayer::verify {
 
@@ -15,7 +17,10 @@ struct SamplingOptions {
   double bead_width = 1.0;         // s_d, mm
   double filament_diameter = 1.75; // 2 r_m, mm
   double spacing = 0.5;            // longest sample along a print move, mm
-  double head_spacing = 1.0;       // between head checks along print moves and travels, mm
+  // Along a print move, the head is checked against every bead sample printed before it but
+  // the bead it is laying: the samples within this path length behind the move's start (and
+  // the move's own). Travels are checked against everything printed before them.
+  double laying_mm = 1.0;
 };
 
 // One `;LAYER:` block of the G*-code: a layer patch or a sub-layer pass (Fig. 18).
@@ -37,15 +42,19 @@ struct BeadSample {
   Eigen::Vector3d centre() const { return tip - 0.5 * thickness * axis; }
 };
 
-struct HeadPose {
-  Eigen::Vector3d tip, axis;
+// One move of the head between two poses (a print move, or a travel leg: lift, across, descent).
+struct HeadMove {
+  machine::HeadPose from, to;
   std::int32_t block = -1;   // the block it moves in (-1: before the first)
+  std::int32_t before = 0;   // the bead samples printed before it that it must clear: [0, before)
+  bool print = false;        // a print move (else a travel leg or a move that deposits nothing)
+  std::size_t line = 0;      // its G*-code line
 };
 
 struct PlanSamples {
   std::vector<Block> blocks;
   std::vector<BeadSample> beads;  // in print order; a bead's index is its print order
-  std::vector<HeadPose> poses;    // along print moves and travels, head_spacing apart
+  std::vector<HeadMove> moves;    // every move of the head, in order
   double deposited_volume = 0;    // filament volume of all print moves, mm³
   double print_length = 0;        // mm
   Eigen::Vector3d lo, hi;         // bounding box of the beads, mm

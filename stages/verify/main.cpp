@@ -19,7 +19,8 @@ namespace {
 
 
 void run(const StageContext& ctx) {
-  const verify::VerifyOptions o = verify::options_from(ctx.params, ctx.process);
+  const verify::VerifyOptions o =
+      verify::options_from(ctx.params, ctx.process, machine::machine_from(ctx.also.at(machine::kMachineSection)));
   const std::filesystem::path gcode = ctx.inputs.at(0).parent_path() / post::kGStarFile;
   const std::vector<post::Move> moves = post::parse_gstar(read_text_file(gcode), gcode.string());
   const field::FieldResult field = field::read_field(ctx.inputs.at(1));
@@ -43,6 +44,7 @@ void run(const StageContext& ctx) {
 
 int main(int argc, char** argv) {
   const StageProgram program{"verify", "the plan verified from print.gcode and the part's mesh: volume, coverage, beads outside, unsupported beads, head collisions",
-                             {"POST.h5", "FIELD.h5"}, verify::param_specs(), run};
+                             {"POST.h5", "FIELD.h5"}, verify::param_specs(), run,
+                             {{machine::kMachineSection, machine::machine_param_specs()}}};
   return stage_main(argc, argv, program);
 }

@@ -157,8 +157,8 @@ void judge(VerifyResult& r, const VerifyOptions& o) {
   const std::size_t collisions = r.material_collisions + r.plate_collisions;
   if (collisions > t.max_collisions) {
     const int b = worst_block(r.block_figures, [](const BlockFigures& f) { return double(f.collisions); });
-    r.failures.push_back("the nozzle cone hits printed material at " + std::to_string(r.material_collisions) +
-                         " and the build plate at " + std::to_string(r.plate_collisions) + " of " +
+    r.failures.push_back("the printhead hits printed material on " + std::to_string(r.material_collisions) +
+                         " and the build plate on " + std::to_string(r.plate_collisions) + " of " +
                          std::to_string(r.head_poses) + " head poses; most in " +
                          (b >= 0 ? place(r.blocks[std::size_t(b)], r.block_figures[std::size_t(b)].collision_at)
                                  : std::string("travels before the first layer")));
@@ -227,6 +227,20 @@ double planar_unsupported_area(const SolidColumns& columns, const std::vector<un
   return double(count) * f.voxel * f.voxel;
 }
 
+namespace {
+// The plate alone, for the head's pieces (the material is voxel centres, tested exactly).
+class PlateObstacle final : public machine::Obstacles {
+ public:
+  explicit PlateObstacle(const machine::BuildPlate& plate) : plate_(plate) {}
+  machine::HeadHit within(const Eigen::Vector3d& c, double radius) const override {
+    return plate_.distance(c) < radius ? machine::HeadHit::plate : machine::HeadHit::none;
+  }
+
+ private:
+  const machine::BuildPlate& plate_;
+};
+}  // namespace
+
 VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMesh& part, const VerifyOptions& o) {
   VerifyResult r;
   const PlanSamples plan = sample_plan(moves, o.sampling);
@@ -282,26 +296,33 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
     }
   });
 
-  // The head at every sampled pose: the nozzle cone, shrunk by the tolerance, against the
-  // plate and against the material of earlier blocks.
-  std::vector<unsigned char> hit(plan.poses.size(), 0);  // 1 material, 2 plate
-  std::vector<Eigen::Vector3d> hit_at(plan.poses.size(), Eigen::Vector3d::Zero());
-  tbb::parallel_for(std::size_t(0), plan.poses.size(), [&](std::size_t p) {
-    const HeadPose& pose = plan.poses[p];
-    Cone cone;
-    cone.apex = pose.tip;
-    cone.axis = pose.axis;
-    cone.r0 = std::max(0.0, o.head.tip_radius - o.collision_tolerance);
-    cone.set_half_angle_tangent(std::tan(o.head.half_angle));
-    cone.length = o.head.length;
-    if (cone.lowest_z() < -o.collision_tolerance) {
-      hit[p] = 2;
-      hit_at[p] = pose.tip;
-      return;
+  // The head along every move, swept between its end poses (HeadChecker::sweep_steps),
+  // against the plate (the head's pieces, where its reach comes down to it) and the voxel
+  // centres of the material printed before the move (exactly, in the eroded solids). The pose
+  // two moves share is checked once, as the end of the first (against its material: the
+  // second's adds bead samples more than the laying length behind the nozzle).
+  const machine::HeadChecker checker(o.head, o.check);
+  const PlateObstacle plate(o.plate);
+  std::vector<unsigned char> hit(plan.moves.size(), 0);  // 1 material, 2 plate
+  std::vector<Eigen::Vector3d> hit_at(plan.moves.size(), Eigen::Vector3d::Zero());
+  std::vector<std::size_t> poses(plan.moves.size(), 0);
+  tbb::parallel_for(std::size_t(0), plan.moves.size(), [&](std::size_t m) {
+    const HeadMove& move = plan.moves[m];
+    const bool shared_start = m > 0 && plan.moves[m - 1].to.tip == move.from.tip && plan.moves[m - 1].to.axis == move.from.axis;
+    const int steps = checker.sweep_steps(move.from, move.to, o.sweep_tolerance);
+    for (int s = shared_start ? 1 : 0; s <= steps; ++s) {
+      const machine::HeadPose pose = machine::interpolate(move.from, move.to, double(s) / steps);
+      ++poses[m];
+      if (pose.tip.z() - checker.reach() < o.check.tolerance && checker.check(pose, plate) != machine::HeadHit::none) {
+        hit[m] = 2, hit_at[m] = pose.tip;
+        return;
+      }
+      Eigen::Vector3d at;
+      if (move.before > 0 && printed.any_below(checker.at(pose), move.before, at)) {
+        hit[m] = 1, hit_at[m] = at;
+        return;
+      }
     }
-    const std::int32_t before = pose.block >= 0 ? plan.blocks[std::size_t(pose.block)].first_sample : 0;
-    Eigen::Vector3d at;
-    if (printed.any_below(cone, before, at)) hit[p] = 1, hit_at[p] = at;
   });
 
   // Totals and the figures per block, in print order.
@@ -329,14 +350,15 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
     }
   }
   r.fraction_outside = r.samples ? double(r.outside_samples) / double(r.samples) : 0;
-  r.head_poses = plan.poses.size();
-  for (std::size_t p = 0; p < plan.poses.size(); ++p) {
+  r.head_moves = plan.moves.size();
+  for (std::size_t p = 0; p < plan.moves.size(); ++p) {
+    r.head_poses += poses[p];
     if (!hit[p]) continue;
     (hit[p] == 1 ? r.material_collisions : r.plate_collisions)++;
     r.collisions.at.push_back(hit_at[p]);
-    r.collisions.block.push_back(plan.poses[p].block);
-    if (plan.poses[p].block >= 0) {
-      BlockFigures& f = r.block_figures[std::size_t(plan.poses[p].block)];
+    r.collisions.block.push_back(plan.moves[p].block);
+    if (plan.moves[p].block >= 0) {
+      BlockFigures& f = r.block_figures[std::size_t(plan.moves[p].block)];
       if (f.collisions++ == 0) f.collision_at = hit_at[p];
     }
   }

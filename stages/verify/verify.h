@@ -9,8 +9,13 @@
 //    plate) below the edge inside the cone that the HT threshold of Eq. 1 allows about the
 //    nozzle axis (half-angle acos(1 / HT): 48.2° for HT = 1.5), the same test on planar layers
 //    of thickness τ0 with a vertical nozzle for comparison;
-//  - head collisions: the nozzle cone above the tip against material of earlier blocks and
-//    against the build plate (z = 0), at every bead sample and along every travel.
+//  - head collisions: the machine's printhead (common/machine/printhead.h, its solids swept
+//    about the axis) swept along every print move and travel leg, checked at poses between
+//    which no point of it moves more than twice machine.sweep_tolerance_mm, against the
+//    material printed before the move (earlier blocks and the current block's samples but the
+//    bead being laid) and the build plate: no collision deeper than the collision tolerance
+//    plus the sweep tolerance (plus half a voxel's diagonal, since material is seen by voxel
+//    centres) is missed.
 // All on one voxel grid: a voxel is a bead's where its centre lies in the bead's box, and holds
 // the print-order index of the first bead sample that filled it.
 #include <Eigen/Core>
@@ -18,19 +23,13 @@
 #include <vector>
 
 #include "bead_samples.h"
+#include "machine.h"
 #include "mesh.h"
 #include "voxel_grid.h"
 
 namespace isolayer::verify {
 
 class SolidColumns;
-
-// The printhead as the verifier sees it: a cone about the nozzle axis above the tip.
-struct HeadCone {
-  double tip_radius = 0.5;   // mm, at the tip
-  double half_angle = 0.5235987755982988;  // rad (30°)
-  double length = 10;        // mm along the axis
-};
 
 // What a plan must meet to pass.
 struct VerifyThresholds {
@@ -40,7 +39,7 @@ struct VerifyThresholds {
   double max_outside = 0.005;       // share of bead samples outside the part
   double max_unsupported_ratio = 0.1;  // of the planar baseline's unsupported area
   double unsupported_floor = 5;     // mm², allowed whatever the baseline
-  std::size_t max_collisions = 0;   // head poses hitting material or the plate
+  std::size_t max_collisions = 0;   // head moves hitting material or the plate
 };
 
 struct VerifyOptions {
@@ -51,8 +50,10 @@ struct VerifyOptions {
   double outside_tolerance = 0.25;  // mm: a bead centre farther than this outside the part is outside; at least 0.87 voxel
   double ht_threshold = 1.5;        // Eq. 1
   double planar_layer = 0.5;        // τ0 of the planar baseline, mm; 0: none
-  HeadCone head;
-  double collision_tolerance = 0.25;  // mm the head cone is shrunk by: contact closer than this is not a collision
+  machine::Printhead head;           // the machine's
+  machine::HeadCheckOptions check;   // collision tolerance and resolution
+  machine::BuildPlate plate;
+  double sweep_tolerance = 0.25;     // mm: see the header comment
   VerifyThresholds thresholds;
 };
 
@@ -85,7 +86,8 @@ struct VerifyResult {
   std::size_t unsupported_edges = 0, edges = 0;
   double planar_unsupported_area = 0;   // mm², planar layers of planar_layer
   std::size_t planar_layers = 0;
-  std::size_t head_poses = 0, material_collisions = 0, plate_collisions = 0;
+  std::size_t head_moves = 0, head_poses = 0;           // moves checked, poses checked along them
+  std::size_t material_collisions = 0, plate_collisions = 0;  // moves whose head hits material, the plate
   std::vector<Block> blocks;
   std::vector<BlockFigures> block_figures;
   Points unsupported, outside, collisions;

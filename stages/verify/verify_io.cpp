@@ -35,7 +35,7 @@ nlohmann::json report(const VerifyResult& r, bool accepted, const std::string& g
             {"planar_unsupported_area_mm2", r.planar_unsupported_area},
             {"planar_layers", r.planar_layers},
             {"unsupported_limit_mm2", r.unsupported_limit},
-            {"collisions", {{"head_poses", r.head_poses}, {"material", r.material_collisions}, {"plate", r.plate_collisions}}},
+            {"collisions", {{"head_moves", r.head_moves}, {"head_poses", r.head_poses}, {"material", r.material_collisions}, {"plate", r.plate_collisions}}},
             {"uncovered_regions", uncovered},
             {"failures", r.failures},
             {"verdict", r.passed() ? "pass" : "fail"},
@@ -66,10 +66,10 @@ void write_verify(const std::filesystem::path& output, const VerifyResult& r, co
   w.write("blocks/volume", volume, "filament volume the block deposits", "mm^3");
   w.write("blocks/unsupported_area", unsupported, "bead footprint of the block without material below in the HT cone", "mm^2");
   w.write("blocks/outside", outside, "bead samples of the block whose centre is outside the part");
-  w.write("blocks/collisions", collisions, "head poses of the block whose nozzle cone hits material or the plate");
+  w.write("blocks/collisions", collisions, "moves of the block whose swept printhead hits material or the plate");
   write_points(w, "unsupported", r.unsupported, "top edge points of beads without support (each stands for half a bead's footprint)");
   write_points(w, "outside", r.outside, "centres of bead samples outside the part");
-  write_points(w, "collisions", r.collisions, "where the nozzle cone meets material (a voxel centre) or the tip where it dips under the plate");
+  write_points(w, "collisions", r.collisions, "where the printhead meets material (a voxel centre) or the tip where it meets the plate");
   h5::RowMatrix<double> centre(static_cast<Eigen::Index>(r.uncovered.size()), 3);
   std::vector<double> uvolume;
   for (std::size_t i = 0; i < r.uncovered.size(); ++i) {

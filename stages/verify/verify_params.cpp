@@ -10,15 +10,10 @@ std::vector<ParamSpec> param_specs() {
   return {
       number_param("voxel_mm", 0.25, 0, 100, "mm", "voxel of the verifier's grid (beads, interior, printed material)", true),
       number_param("sample_spacing_mm", 0.5, 0, 100, "mm", "longest bead sample along a print move", true),
-      number_param("head_spacing_mm", 1.0, 0, 100, "mm", "distance between head checks along print moves and travels", true),
       number_param("reach_mm", 0.25, 0, 10, "mm", "an interior point this close to a bead (in whole voxels, max-norm) counts as covered"),
       number_param("outside_tolerance_mm", 0.25, 0, 100, "mm",
                    "a bead sample's centre farther than this outside the part is outside (at least 0.87 voxel_mm)"),
       bool_param("planar_baseline", true, "also measure the unsupported area of planar layers of process.tau0_mm (the comparison)"),
-      number_param("head_tip_radius_mm", 0.5, 0, 100, "mm", "radius of the nozzle cone at the tip"),
-      number_param("head_half_angle_deg", 30, 0, 89, "deg", "half-angle of the nozzle cone", true),
-      number_param("head_length_mm", 10, 0, 1000, "mm", "length of the nozzle cone along the axis"),
-      number_param("collision_tolerance_mm", 0.25, 0, 10, "mm", "the head cone is shrunk by this: closer contact is not a collision"),
       integer_param("max_voxels", 200000000, 1000, 4000000000LL, "largest grid the verifier may allocate (4 bytes each, 5 with the interior)"),
       number_param("min_volume_ratio", 0.95, 0, 10, "", "deposited volume over the part's volume, at least"),
       number_param("max_volume_ratio", 1.05, 0, 10, "", "deposited volume over the part's volume, at most"),
@@ -26,17 +21,21 @@ std::vector<ParamSpec> param_specs() {
       number_param("max_outside", 0.005, 0, 1, "", "share of bead samples outside the part, at most"),
       number_param("max_unsupported_ratio", 0.1, 0, 1000, "", "unsupported bead area over planar slicing's, at most"),
       number_param("unsupported_floor_mm2", 5, 0, 1e9, "mm²", "unsupported bead area always allowed"),
-      integer_param("max_collisions", 0, 0, 1000000000, "head poses hitting material or the plate, at most"),
+      integer_param("max_collisions", 0, 0, 1000000000, "moves whose swept printhead ([machine]) hits material or the plate, at most"),
       bool_param("accept", false, "accept a plan that fails these thresholds (exit 0 with a warning instead of 3)"),
   };
 }
 
-VerifyOptions options_from(const Params& p, const Params& process) {
+VerifyOptions options_from(const Params& p, const Params& process, const machine::Machine& machine) {
   VerifyOptions o;
+  o.head = machine.head;
+  o.check = machine.check;
+  o.plate = machine.plate;
+  o.sweep_tolerance = machine.sweep_tolerance;
+  o.sampling.laying_mm = process.number("step_over_mm");
   o.sampling.bead_width = process.number("step_over_mm");
   o.sampling.filament_diameter = process.number("filament_diameter_mm");
   o.sampling.spacing = p.number("sample_spacing_mm");
-  o.sampling.head_spacing = p.number("head_spacing_mm");
   o.voxel = p.number("voxel_mm");
   o.reach = p.number("reach_mm");
   o.outside_tolerance = p.number("outside_tolerance_mm");
@@ -46,10 +45,6 @@ VerifyOptions options_from(const Params& p, const Params& process) {
                      ": the verifier's inside test is exact only beyond half a voxel's diagonal");
   o.ht_threshold = process.number("ht_threshold");
   o.planar_layer = p.boolean("planar_baseline") ? process.number("tau0_mm") : 0;
-  o.head.tip_radius = p.number("head_tip_radius_mm");
-  o.head.half_angle = p.number("head_half_angle_deg") * std::numbers::pi / 180;
-  o.head.length = p.number("head_length_mm");
-  o.collision_tolerance = p.number("collision_tolerance_mm");
   o.max_voxels = static_cast<std::size_t>(p.integer("max_voxels"));
   o.thresholds.min_volume_ratio = p.number("min_volume_ratio");
   o.thresholds.max_volume_ratio = p.number("max_volume_ratio");

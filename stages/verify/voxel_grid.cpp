@@ -95,6 +95,14 @@ bool MinPyramid::any_below(const Cone& cone, std::int32_t limit) const {
 }
 
 bool MinPyramid::any_below(const Cone& cone, std::int32_t limit, Eigen::Vector3d& hit) const {
+  return search(cone, limit, hit);
+}
+bool MinPyramid::any_below(const machine::HeadChecker::Posed& head, std::int32_t limit, Eigen::Vector3d& hit) const {
+  return search(head, limit, hit);
+}
+
+template <class Shape>
+bool MinPyramid::search(const Shape& cone, std::int32_t limit, Eigen::Vector3d& hit) const {
   struct Item {
     int level, i, j, k;
   };

@@ -1,13 +1,15 @@
 #pragma once
 // A dense voxel grid over a box (the verifier's frame for beads, the part's interior and the
 // printed material), cones as the verifier's probes (the support cone that Eq. 1's HT
-// threshold allows below a bead edge, the printhead's nozzle cone above the tip), and a
+// threshold allows below a bead edge, the machine's printhead at a pose), and a
 // min-pyramid over integer voxel values that answers "does a voxel whose value is below s have
 // its centre inside this cone?" by visiting only the cells that can hold one.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <vector>
+
+#include "printhead.h"
 
 namespace isolayer::verify {
 
@@ -67,8 +69,12 @@ class MinPyramid {
   bool any_below(const Cone& cone, std::int32_t limit) const;
   // The same, returning the smallest such voxel's centre in `hit` (the first found in a fixed order).
   bool any_below(const Cone& cone, std::int32_t limit, Eigen::Vector3d& hit) const;
+  // The same for the printhead at a pose (its eroded solids, common/machine/printhead.h).
+  bool any_below(const machine::HeadChecker::Posed& head, std::int32_t limit, Eigen::Vector3d& hit) const;
 
  private:
+  template <class Shape>
+  bool search(const Shape& shape, std::int32_t limit, Eigen::Vector3d& hit) const;
   GridFrame frame_;
   std::vector<Cell> dims_;  // per level
   std::vector<std::vector<std::int32_t>> levels_;
