@@ -205,7 +205,9 @@ TEST(BadParams, ThePipelineHasManyKeys) {
 
 TEST(BadParams, UnknownKeysAreRefusedInEverySection) {
   for (const auto& section : sections()) {
-    const std::string stage = section == kProcessSection ? stage_names().front() : section;
+    const std::string stage = section == kProcessSection         ? stage_names().front()
+                              : section == machine::kMachineSection ? std::string("path")
+                                                                    : section;
     const std::string expected = "unknown parameter '" + section + ".no_such_key'";
     test::Run r = check_params(stage, {"--set", section + ".no_such_key=1"});
     EXPECT_EQ(r.status, kExitBadInput) << r.err;

@@ -21,6 +21,7 @@
 #include "report.h"
 #include "runner.h"
 #include "shapes.h"
+#include "surface_trees.h"
 #include "travel.h"
 
 using namespace isolayer;
@@ -79,6 +80,16 @@ path::Pass disk_pass(int rings, double z, double lean) {
 }
 
 // A mesh of two triangles over [x0, x1] x [y0, y1] at height z.
+// A ridge along y (|y| <= 20): two faces from x = -3 and 3 on the plate up to x = 0 at `height`.
+TriangleMesh tent(double height) {
+  TriangleMesh ridge;
+  ridge.V.resize(6, 3);
+  ridge.V << -3, -20, 0, 0, -20, height, 3, -20, 0, -3, 20, 0, 0, 20, height, 3, 20, 0;
+  ridge.F.resize(4, 3);
+  ridge.F << 0, 1, 4, 0, 4, 3, 1, 2, 5, 1, 5, 4;
+  return ridge;
+}
+
 TriangleMesh rectangle(double x0, double x1, double y0, double y1, double z) {
   TriangleMesh m;
   m.V.resize(4, 3);
@@ -299,11 +310,7 @@ TEST(Travel, StrokesAreJoinedByRetractLiftAcrossDownUnretract) {
 TEST(Travel, ATravelThatWouldCrossThePartIsLifted) {
   // A ridge 6 mm high printed first (print position 0); then two strokes on either side of it
   // at position 1. A travel 2 mm up would cut through the ridge.
-  TriangleMesh ridge;
-  ridge.V.resize(6, 3);
-  ridge.V << -3, -20, 0, 0, -20, 6, 3, -20, 0, -3, 20, 0, 0, 20, 6, 3, 20, 0;
-  ridge.F.resize(4, 3);
-  ridge.F << 0, 1, 4, 0, 4, 3, 1, 2, 5, 1, 5, 4;
+  const TriangleMesh ridge = tent(6);
   path::Toolpath tp;
   path::Pass top;
   top.order = 0;
@@ -350,6 +357,63 @@ TEST(Travel, ATravelThatWouldCrossThePartIsLifted) {
     }
   }
   EXPECT_TRUE(crossed);
+}
+
+// A travel over a ridge (a tent 9 mm high, printed first) between two strokes 10.5 mm up on
+// either side, the axis leaning 45° along the travel: lifted 2 mm along the axis the tip
+// passes 2.9 mm over the ridge (clear for the tip), but the swept heater block's bottom rim
+// (10 mm up the axis, radius 15.23) is 3.7 mm below the tip: 0.8 mm into the ridge. With the
+// head the planner lifts higher (4 mm: its rim 0.6 mm over the ridge), and every pose of the
+// routes it takes is clear of the ridge; with the tip alone it keeps the 2 mm lift.
+TEST(Travel, ATravelOverARidgeIsLiftedHigherForTheHeaterBlockNotForTheTip) {
+  const TriangleMesh ridge = tent(9);
+  const Vec3 lean = Vec3(1, 0, 1).normalized();
+  path::Toolpath tp;
+  path::Pass top;
+  top.order = 0, top.patch = 0;
+  top.strokes = {stroke({Vec3(0, -10, 9), Vec3(0, 10, 9)}, {Vec3::UnitZ(), Vec3::UnitZ()})};
+  path::Pass sides;
+  sides.order = 1, sides.patch = 1;
+  sides.strokes = {stroke({Vec3(-30, 0, 10.5), Vec3(-30, 5, 10.5)}, {lean, lean}),
+                   stroke({Vec3(30, 5, 10.5), Vec3(30, 0, 10.5)}, {lean, lean})};
+  tp.passes = {top, sides};
+  const std::vector<TriangleMesh> meshes = {ridge, rectangle(-31, -29, -1, 6, 10)};
+  TravelOptions tip_only;
+  const MovePlan without = plan_moves(tp, meshes, tip_only);
+  EXPECT_EQ(without.stats.lifted_higher + without.stats.over_the_top + without.stats.searched, 0u);
+  TravelOptions with = tip_only;
+  with.head.emplace(machine::Printhead{}, machine::HeadCheckOptions{});
+  const MovePlan plan = plan_moves(tp, meshes, with);
+  EXPECT_EQ(plan.stats.lifted_higher, 1u);
+  EXPECT_EQ(plan.stats.unresolved, 0u);
+  EXPECT_GT(plan.stats.head_poses, 0u);
+  // Every pose along the travels across x = 0, checked with the head against the ridge alone.
+  const part::TriangleHierarchy tree(ridge, 0);
+  class Ridge final : public machine::Obstacles {
+   public:
+    explicit Ridge(const part::TriangleHierarchy& t) : t_(t) {}
+    machine::HeadHit within(const Vec3& c, double r) const override {
+      return t_.any_within(c, r) ? machine::HeadHit::material : machine::HeadHit::none;
+    }
+   private:
+    const part::TriangleHierarchy& t_;
+  } obstacles(tree);
+  const auto& m = plan.moves;
+  int crossings = 0;
+  for (std::size_t i = 1; i < m.size(); ++i) {
+    if (m[i].kind != Move::Kind::Travel || m[i - 1].kind != Move::Kind::Travel || m[i].tip.x() * m[i - 1].tip.x() >= 0)
+      continue;
+    ++crossings;
+    const machine::HeadPose a{m[i - 1].tip, m[i - 1].axis}, b{m[i].tip, m[i].axis};
+    for (int s = 0; s <= 400; ++s)
+      EXPECT_EQ(with.head->check(machine::interpolate(a, b, s / 400.0), obstacles), machine::HeadHit::none) << s;
+    // And the 2 mm lift the tip alone takes would have hit.
+    const machine::HeadPose low_a{a.tip - 2 * lean, lean}, low_b{b.tip - 2 * lean, lean};
+    int hits = 0;
+    for (int s = 0; s <= 400; ++s) hits += with.head->check(machine::interpolate(low_a, low_b, s / 400.0), obstacles) != machine::HeadHit::none;
+    EXPECT_GT(hits, 0);
+  }
+  EXPECT_EQ(crossings, 1);
 }
 
 TEST(Travel, PatchesOfOnePrintPositionGoNearestFirst) {

@@ -80,6 +80,14 @@ HeadChecker::HeadChecker(const Printhead& head, const HeadCheckOptions& o) : env
   if (solids_.empty()) throw std::invalid_argument("head check: the tolerance leaves nothing of the head");
 }
 
+double HeadChecker::drop(const Vec3& axis) const {
+  const double c = axis.normalized().z(), side = std::sqrt(std::max(0.0, 1 - c * c));
+  double d = 0;
+  for (const Frustum& f : envelope_)  // the lowest point of a frustum is on the rim of one of its caps
+    for (const double z : {f.z0, f.z1}) d = std::max(d, f.radius(z) * side - z * c);
+  return d;
+}
+
 int HeadChecker::sweep_steps(const HeadPose& a, const HeadPose& b, double sweep_tolerance) const {
   const double angle = std::atan2(a.axis.cross(b.axis).norm(), a.axis.dot(b.axis));
   const double travel = (b.tip - a.tip).norm() + reach_ * angle;

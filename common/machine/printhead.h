@@ -142,6 +142,10 @@ class HeadChecker {
   };
   Posed at(const HeadPose& pose) const;
 
+  // How far the head (not eroded) reaches below its tip with unit `axis`, mm (0 when it stays
+  // above it): where a route over everything must pass its tip.
+  double drop(const Eigen::Vector3d& axis) const;
+
   const std::vector<Frustum>& envelope() const { return envelope_; }  // not eroded
   double reach() const { return reach_; }
   const HeadCheckOptions& options() const { return options_; }

@@ -37,6 +37,7 @@ nlohmann::json travel_json(const TravelStats& t) {
           {"lifted_higher", t.lifted_higher},
           {"over_the_top", t.over_the_top},
           {"searched", t.searched},
+          {"head_poses", t.head_poses},
           {"search_expanded_nodes", t.search_expanded},
           {"unresolved", t.unresolved},
           {"unresolved_travels", unresolved},

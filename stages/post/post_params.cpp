@@ -81,6 +81,9 @@ PostOptions options_from(const Params& p, const machine::Machine& machine) {
   s.home = p.boolean("home");
   s.prime_mm = p.number("prime_mm");
   o.kinematics = machine.table.kinematics;
+  t.head.emplace(machine.head, machine.check);
+  t.plate = machine.plate;
+  t.sweep_tolerance = machine.sweep_tolerance;
   o.replay = p.boolean("replay_check");
   if (o.kinematics != "none") {
     MachineCodeOptions m;

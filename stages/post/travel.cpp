@@ -243,9 +243,34 @@ class Planner {
   };
   using Route = std::vector<Waypoint>;
 
-  bool clear_route(const Route& route) const {
+  // What the head must clear: the plate and the printed part (exact distances).
+  class PrintedObstacles final : public machine::Obstacles {
+   public:
+    explicit PrintedObstacles(const Planner& p) : p_(p) {}
+    machine::HeadHit within(const Vec3& c, double radius) const override {
+      if (p_.o_.plate.distance(c) < radius) return machine::HeadHit::plate;
+      return p_.distance(c) < radius ? machine::HeadHit::material : machine::HeadHit::none;
+    }
+
+   private:
+    const Planner& p_;
+  };
+
+  // Every leg keeps the tip `clearance` from printed material, and the whole head (swept
+  // between the waypoints, printhead.h) clear of it and of the plate.
+  bool clear_route(const Route& route) {
     for (std::size_t i = 1; i < route.size(); ++i)
       if (!space_.clear(route[i - 1].tip, route[i].tip)) return false;
+    if (!o_.head) return true;
+    const PrintedObstacles obstacles(*this);
+    for (std::size_t i = 1; i < route.size(); ++i) {
+      const machine::HeadPose a{route[i - 1].tip, route[i - 1].axis}, b{route[i].tip, route[i].axis};
+      const int steps = o_.head->sweep_steps(a, b, o_.sweep_tolerance);
+      for (int s = i == 1 ? 0 : 1; s <= steps; ++s) {
+        ++plan_.stats.head_poses;
+        if (o_.head->check(machine::interpolate(a, b, double(s) / steps), obstacles) != machine::HeadHit::none) return false;
+      }
+    }
     return true;
   }
 
@@ -265,7 +290,7 @@ class Planner {
       plan_.stats.max_lift_mm = std::max(plan_.stats.max_lift_mm, top_lift);
       return top;
     }
-    if (auto route = searched(a, b)) {
+    if (auto route = searched(a, b); route && clear_route(*route)) {  // the search keeps the tip clear
       ++plan_.stats.searched;
       return *route;
     }
@@ -291,9 +316,11 @@ class Planner {
   }
 
   // Up above everything printed, across, and down again.
+  // With a head, high enough that the head's reach below its tip clears the top.
   Route over_the_top(const Here& a, const Here& b) const {
     const Vec3 a1 = a.tip + o_.lift_mm * a.axis, b1 = b.tip + o_.lift_mm * b.axis;
-    const double z = std::max({top_, a1.z(), b1.z()}) + o_.clearance_mm + o_.lift_mm;
+    const double below = o_.head ? std::max(o_.head->drop(a.axis), o_.head->drop(b.axis)) : 0.0;
+    const double z = std::max({top_, a1.z(), b1.z()}) + o_.clearance_mm + o_.lift_mm + below;
     return {{a1, a.axis}, {Vec3(a1.x(), a1.y(), z), a.axis}, {Vec3(b1.x(), b1.y(), z), b.axis}, {b1, b.axis}};
   }
 

@@ -6,7 +6,11 @@
 // printed part, comes down along the new axis and unretracts. Every transit is checked
 // against a distance grid of what has been printed (grown patch by patch) and lifted
 // higher where it would come closer than the clearance.
+#include <optional>
 #include <vector>
+
+#include "machine.h"
+#include "printhead.h"
 
 #include "gstar_code.h"
 #include "travel_search.h"
@@ -31,6 +35,12 @@ struct TravelOptions {
   double sample_mm = 0.5;      // spacing of the checked points along a transit; below 2 clearances, a
                                // transit through a surface has a sample within half a spacing of it
   RouteSearchOptions search;   // for the transits that no lift and not the route over the top clears
+  // The machine's printhead: every leg of a route (beyond the first lift_mm of lift and
+  // descent) is also checked with the whole head, swept at sweep_tolerance (printhead.h),
+  // against the printed part and the plate; none: the tip alone.
+  std::optional<machine::HeadChecker> head;
+  machine::BuildPlate plate;
+  double sweep_tolerance = 0.25;  // mm
 };
 
 // A travel for which no clear route was found: it goes over the top regardless.
@@ -47,6 +57,7 @@ struct TravelStats {
   std::size_t searched = 0;        // travels routed by the free-space search
   std::size_t search_expanded = 0; // lattice nodes the searches expanded, in all
   std::size_t unresolved = 0;      // travels for which no clear route was found (reported, counted)
+  std::size_t head_poses = 0;      // head poses checked along the routes tried
   std::vector<UnresolvedTravel> unresolved_travels;
   double max_lift_mm = 0;
   double print_length_mm = 0, travel_length_mm = 0;

@@ -159,7 +159,7 @@ void judge(VerifyResult& r, const VerifyOptions& o) {
     const int b = worst_block(r.block_figures, [](const BlockFigures& f) { return double(f.collisions); });
     r.failures.push_back("the printhead hits printed material on " + std::to_string(r.material_collisions) +
                          " and the build plate on " + std::to_string(r.plate_collisions) + " of " +
-                         std::to_string(r.head_poses) + " head poses; most in " +
+                         std::to_string(r.head_moves) + " moves (" + std::to_string(r.head_poses) + " poses checked); most in " +
                          (b >= 0 ? place(r.blocks[std::size_t(b)], r.block_figures[std::size_t(b)].collision_at)
                                  : std::string("travels before the first layer")));
   }
