@@ -909,3 +909,19 @@ TEST(RunSummary, WarnsWhenCurvedIsNoBetterThanPlanarAndGivesTheVerdict) {
   accepted["verify"]["accepted"] = true;
   EXPECT_FALSE(run::plan_rejection(accepted, "out"));
 }
+
+// A path with points no supported axis keeps the head clear of rejects the plan (exit 3) unless
+// machine.accept_collisions was set (collision.accepted), whatever the verifier said.
+TEST(RunSummary, UnresolvedCollisionsRejectThePlanUnlessAccepted) {
+  auto report = nlohmann::json::parse(R"({"collision": {"checked": 100, "repaired": 7, "unresolved": 2, "accepted": false},
+                                          "verify": {"verdict": "pass", "accepted": false}})");
+  const auto rejection = run::plan_rejection(report, "out");
+  ASSERT_TRUE(rejection);
+  EXPECT_NE(rejection->find("out/path.h5: the head cannot be kept clear at 2 points"), std::string::npos) << *rejection;
+  EXPECT_NE(rejection->find("machine.accept_collisions=true"), std::string::npos) << *rejection;
+  report["collision"]["accepted"] = true;
+  EXPECT_FALSE(run::plan_rejection(report, "out"));
+  report["collision"]["accepted"] = false;
+  report["collision"]["unresolved"] = 0;
+  EXPECT_FALSE(run::plan_rejection(report, "out"));
+}

@@ -304,7 +304,8 @@ int run_pipeline(const RunOptions& o) {
     log_line("done in " + seconds_text(total) + ": " + (o.out_dir / "report.json").string());
     if (const auto rejection = plan_rejection(report, o.out_dir)) {
       // The verify stage has listed the failures when it ran now; from an earlier run, say them here.
-      std::cerr << "isolayer: " << (timing.contains("verify") ? rejection->substr(0, rejection->find(':')) : *rejection) << "\n";
+      const bool listed = timing.contains("verify") && rejection->find(" fails verification") != std::string::npos;
+      std::cerr << "isolayer: " << (listed ? rejection->substr(0, rejection->find(':')) : *rejection) << "\n";
       return kExitPlanRejected;
     }
     return kExitOk;
