@@ -5,10 +5,11 @@
 //  - the deposited volume against the part's volume;
 //  - coverage: the share of the part's interior within reach of a bead;
 //  - bead samples whose centre lies outside the part;
-//  - unsupported bead edges: no material printed in an earlier `;LAYER:` block (nor the build
-//    plate) below the edge inside the cone that the HT threshold of Eq. 1 allows about the
-//    nozzle axis (half-angle acos(1 / HT): 48.2° for HT = 1.5), the same test on planar layers
-//    of thickness τ0 with a vertical nozzle for comparison;
+//  - unsupported bead edges: no bead box of an earlier `;LAYER:` block (nor the build plate)
+//    meets the cone below the edge that the HT threshold of Eq. 1 allows about the nozzle axis
+//    (half-angle acos(1 / HT): 48.2° for HT = 1.5), tested exactly against the boxes, and the
+//    footprint area beyond the support (how far in from the edge support begins); the same test
+//    on planar layers of thickness τ0 with a vertical nozzle for comparison;
 //  - head collisions: the machine's printhead (common/machine/printhead.h, its solids swept
 //    about the axis) swept along every print move and travel leg, checked at poses between
 //    which no point of it moves more than twice machine.sweep_tolerance_mm, against the
@@ -16,13 +17,14 @@
 //    bead being laid) and the build plate: no collision deeper than the collision tolerance
 //    plus the sweep tolerance (plus half a voxel's diagonal, since material is seen by voxel
 //    centres) is missed.
-// All on one voxel grid: a voxel is a bead's where its centre lies in the bead's box, and holds
-// the print-order index of the first bead sample that filled it.
+// Volume, coverage and the head on one voxel grid: a voxel is a bead's where its centre lies in
+// the bead's box, and holds the print-order index of the first bead sample that filled it.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
 
 #include "bead_samples.h"
+#include "bead_support.h"
 #include "machine.h"
 #include "mesh.h"
 #include "voxel_grid.h"
@@ -49,7 +51,9 @@ struct VerifyOptions {
   double reach = 0.25;              // mm: an interior point this close to a bead (max-norm, in whole voxels) is covered
   double outside_tolerance = 0.25;  // mm: a bead centre farther than this outside the part is outside; at least 0.87 voxel
   double ht_threshold = 1.5;        // Eq. 1
+  double support_tolerance = 0.05;  // mm the support cone reaches deeper than the bead is thick (SupportCone)
   double planar_layer = 0.5;        // τ0 of the planar baseline, mm; 0: none
+  double planar_cell = 0.1;         // the planar baseline's column cells, mm
   machine::Printhead head;           // the machine's
   machine::HeadCheckOptions check;   // collision tolerance and resolution
   machine::BuildPlate plate;
@@ -82,7 +86,7 @@ struct VerifyResult {
   double coverage = 0;
   std::size_t samples = 0, outside_samples = 0;
   double fraction_outside = 0;
-  double unsupported_area = 0;          // mm², bead footprint by half-beads
+  double unsupported_area = 0;          // mm², bead footprint beyond the support: per edge, the width in from it that no cone holds, times the sample's length
   std::size_t unsupported_edges = 0, edges = 0;
   double planar_unsupported_area = 0;   // mm², planar layers of planar_layer
   std::size_t planar_layers = 0;
@@ -105,23 +109,23 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
 // The volume a closed outward-oriented surface encloses (divergence theorem), mm³.
 double enclosed_volume(const TriangleMesh& surface);
 
-// The cone below a bead's top edge inside which material printed earlier supports it: the
-// half-angle HT allows (Eq. 1: tan_half = tan(acos(1 / HT))), down to the bead's thickness;
-// with the voxel's tolerance, since material is seen by voxel centres: half a voxel's
-// diagonal wider at the apex, one voxel deeper (the highest voxel centre inside material lies
-// up to a voxel below its top).
+// The region below a bead's top edge inside which material printed earlier supports it
+// (bead_support.h): within HT·τ of the edge and acos(1 / HT) of the axis (Eq. 1), the radius
+// `tolerance` more (the G*-code's rounding of E, and flat boxes standing for a curved layer).
 struct SupportCone {
-  double tan_half = 1.118033988749895;  // HT 1.5
-  double voxel = 0.25;                  // mm
-  Cone below(const Eigen::Vector3d& edge, const Eigen::Vector3d& down, double thickness) const;
+  double ht = 1.5;          // Eq. 1's threshold
+  double tolerance = 0.05;  // mm
+  CappedCone below(const Eigen::Vector3d& edge, const Eigen::Vector3d& down, double thickness) const;
 };
 
 // The unsupported area (mm²) of planar layers of thickness `layer` with a vertical nozzle, by
-// the same voxel test as a plan's beads: each footprint point of a layer, at the frame's column
-// centres on the layer's top, against the layers below. `interior`: columns.interior(). Also
-// returns the number of layers.
-double planar_unsupported_area(const SolidColumns& columns, const std::vector<unsigned char>& interior,
-                               const GridFrame& frame, double height, double layer,
-                               const SupportCone& support, std::size_t& layers);
+// the same test as a plan's beads: each footprint point of a layer, at the column cells'
+// centres on the layer's top, its support region against the boxes of the layer below (one box
+// per column cell of that layer's cross-section at its mid-height, as a planar slicer prints
+// it). Also returns the number of layers.
+// @param part  closed, outward-oriented, mm (the base plane z = 0)
+// @param cell  the column cells' edge, mm
+double planar_unsupported_area(const TriangleMesh& part, double cell, double layer, const SupportCone& support,
+                               std::size_t& layers);
 
 }  // namespace isolayer::verify

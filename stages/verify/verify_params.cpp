@@ -13,7 +13,10 @@ std::vector<ParamSpec> param_specs() {
       number_param("reach_mm", 0.25, 0, 10, "mm", "an interior point this close to a bead (in whole voxels, max-norm) counts as covered"),
       number_param("outside_tolerance_mm", 0.25, 0, 100, "mm",
                    "a bead sample's centre farther than this outside the part is outside (at least 0.87 voxel_mm)"),
+      number_param("support_tolerance_mm", 0.05, 0, 10, "mm",
+                   "a bead edge's support region (within HT·τ of it and HT's half-angle of the axis) reaches this much farther"),
       bool_param("planar_baseline", true, "also measure the unsupported area of planar layers of process.tau0_mm (the comparison)"),
+      number_param("planar_cell_mm", 0.1, 0, 10, "mm", "column cells of the planar baseline's layers", true),
       integer_param("max_voxels", 200000000, 1000, 4000000000LL, "largest grid the verifier may allocate (4 bytes each, 5 with the interior)"),
       number_param("min_volume_ratio", 0.95, 0, 10, "", "deposited volume over the part's volume, at least"),
       number_param("max_volume_ratio", 1.05, 0, 10, "", "deposited volume over the part's volume, at most"),
@@ -44,7 +47,9 @@ VerifyOptions options_from(const Params& p, const Params& process, const machine
                      " is below 0.87 verify.voxel_mm = " + param_text(o.voxel) +
                      ": the verifier's inside test is exact only beyond half a voxel's diagonal");
   o.ht_threshold = process.number("ht_threshold");
+  o.support_tolerance = p.number("support_tolerance_mm");
   o.planar_layer = p.boolean("planar_baseline") ? process.number("tau0_mm") : 0;
+  o.planar_cell = p.number("planar_cell_mm");
   o.max_voxels = static_cast<std::size_t>(p.integer("max_voxels"));
   o.thresholds.min_volume_ratio = p.number("min_volume_ratio");
   o.thresholds.max_volume_ratio = p.number("max_volume_ratio");
