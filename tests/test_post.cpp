@@ -21,6 +21,7 @@
 #include "report.h"
 #include "runner.h"
 #include "shapes.h"
+#include "surface_trees.h"
 #include "travel.h"
 
 using namespace isolayer;
@@ -38,7 +39,7 @@ Vec3 axis_at(double tilt, double azimuth) {
   return {std::sin(tilt) * std::cos(azimuth), std::sin(tilt) * std::sin(azimuth), std::cos(tilt)};
 }
 
-MachineOptions machine(TableKind kind) {
+MachineOptions table_machine(TableKind kind) {
   MachineOptions m;
   m.kind = kind;
   m.tilt_center = {3, -7, -60};
@@ -79,6 +80,16 @@ path::Pass disk_pass(int rings, double z, double lean) {
 }
 
 // A mesh of two triangles over [x0, x1] x [y0, y1] at height z.
+// A ridge along y (|y| <= 20): two faces from x = -3 and 3 on the plate up to x = 0 at `height`.
+TriangleMesh tent(double height) {
+  TriangleMesh ridge;
+  ridge.V.resize(6, 3);
+  ridge.V << -3, -20, 0, 0, -20, height, 3, -20, 0, -3, 20, 0, 0, 20, height, 3, 20, 0;
+  ridge.F.resize(4, 3);
+  ridge.F << 0, 1, 4, 0, 4, 3, 1, 2, 5, 1, 5, 4;
+  return ridge;
+}
+
 TriangleMesh rectangle(double x0, double x1, double y0, double y1, double z) {
   TriangleMesh m;
   m.V.resize(4, 3);
@@ -104,7 +115,7 @@ TEST(Kinematics, InverseThenForwardGivesThePoseBackOnRandomPoses) {
   std::uniform_real_distribution<double> u(0, 1);
   for (TableKind kind : {TableKind::BC, TableKind::AC})
     for (int direction : {1, -1}) {
-      MachineOptions m = machine(kind);
+      MachineOptions m = table_machine(kind);
       m.tilt_direction = direction;
       m.rotary_direction = -direction;
       std::optional<JointPose> previous;
@@ -125,7 +136,7 @@ TEST(Kinematics, InverseThenForwardGivesThePoseBackOnRandomPoses) {
 }
 
 TEST(Kinematics, OfTheTwoSolutionsTheNearerOneIsTaken) {
-  const MachineOptions m = machine(TableKind::BC);
+  const MachineOptions m = table_machine(TableKind::BC);
   const ToolPose pose{Vec3(10, 0, 5), axis_at(30 * kDeg, 0.3)};
   // The B-C solutions are (B, C) = (-30°, -0.3) and (30°, π - 0.3).
   JointPose near_negative;
@@ -146,7 +157,7 @@ TEST(Kinematics, OfTheTwoSolutionsTheNearerOneIsTaken) {
 
 TEST(Kinematics, NearVerticalTheRotaryAxisIsHeld) {
   for (TableKind kind : {TableKind::BC, TableKind::AC}) {
-    const MachineOptions m = machine(kind);
+    const MachineOptions m = table_machine(kind);
     JointPose previous;
     previous.rotary = 1.234;
     previous.tilt = 0.01;
@@ -171,7 +182,7 @@ TEST(Kinematics, NearVerticalTheRotaryAxisIsHeld) {
 
 TEST(Kinematics, RotaryAxisStaysContinuousOverFullTurns) {
   for (TableKind kind : {TableKind::BC, TableKind::AC}) {
-    const MachineOptions m = machine(kind);
+    const MachineOptions m = table_machine(kind);
     std::optional<JointPose> previous;
     double first = 0, last = 0;
     for (int i = 0; i <= 720; ++i) {  // two full turns of the axis about Z, 1° apart
@@ -191,7 +202,7 @@ TEST(Kinematics, RotaryAxisStaysContinuousOverFullTurns) {
 }
 
 TEST(Kinematics, RotaryLimitsPickTheTurnInsideThem) {
-  MachineOptions m = machine(TableKind::BC);
+  MachineOptions m = table_machine(TableKind::BC);
   m.rotary_min = -kPi;
   m.rotary_max = kPi;
   std::optional<JointPose> previous;
@@ -299,11 +310,7 @@ TEST(Travel, StrokesAreJoinedByRetractLiftAcrossDownUnretract) {
 TEST(Travel, ATravelThatWouldCrossThePartIsLifted) {
   // A ridge 6 mm high printed first (print position 0); then two strokes on either side of it
   // at position 1. A travel 2 mm up would cut through the ridge.
-  TriangleMesh ridge;
-  ridge.V.resize(6, 3);
-  ridge.V << -3, -20, 0, 0, -20, 6, 3, -20, 0, -3, 20, 0, 0, 20, 6, 3, 20, 0;
-  ridge.F.resize(4, 3);
-  ridge.F << 0, 1, 4, 0, 4, 3, 1, 2, 5, 1, 5, 4;
+  const TriangleMesh ridge = tent(6);
   path::Toolpath tp;
   path::Pass top;
   top.order = 0;
@@ -350,6 +357,63 @@ TEST(Travel, ATravelThatWouldCrossThePartIsLifted) {
     }
   }
   EXPECT_TRUE(crossed);
+}
+
+// A travel over a ridge (a tent 9 mm high, printed first) between two strokes 10.5 mm up on
+// either side, the axis leaning 45° along the travel: lifted 2 mm along the axis the tip
+// passes 2.9 mm over the ridge (clear for the tip), but the swept heater block's bottom rim
+// (10 mm up the axis, radius 15.23) is 3.7 mm below the tip: 0.8 mm into the ridge. With the
+// head the planner lifts higher (4 mm: its rim 0.6 mm over the ridge), and every pose of the
+// routes it takes is clear of the ridge; with the tip alone it keeps the 2 mm lift.
+TEST(Travel, ATravelOverARidgeIsLiftedHigherForTheHeaterBlockNotForTheTip) {
+  const TriangleMesh ridge = tent(9);
+  const Vec3 lean = Vec3(1, 0, 1).normalized();
+  path::Toolpath tp;
+  path::Pass top;
+  top.order = 0, top.patch = 0;
+  top.strokes = {stroke({Vec3(0, -10, 9), Vec3(0, 10, 9)}, {Vec3::UnitZ(), Vec3::UnitZ()})};
+  path::Pass sides;
+  sides.order = 1, sides.patch = 1;
+  sides.strokes = {stroke({Vec3(-30, 0, 10.5), Vec3(-30, 5, 10.5)}, {lean, lean}),
+                   stroke({Vec3(30, 5, 10.5), Vec3(30, 0, 10.5)}, {lean, lean})};
+  tp.passes = {top, sides};
+  const std::vector<TriangleMesh> meshes = {ridge, rectangle(-31, -29, -1, 6, 10)};
+  TravelOptions tip_only;
+  const MovePlan without = plan_moves(tp, meshes, tip_only);
+  EXPECT_EQ(without.stats.lifted_higher + without.stats.over_the_top + without.stats.searched, 0u);
+  TravelOptions with = tip_only;
+  with.head.emplace(machine::Printhead{}, machine::HeadCheckOptions{});
+  const MovePlan plan = plan_moves(tp, meshes, with);
+  EXPECT_EQ(plan.stats.lifted_higher, 1u);
+  EXPECT_EQ(plan.stats.unresolved, 0u);
+  EXPECT_GT(plan.stats.head_poses, 0u);
+  // Every pose along the travels across x = 0, checked with the head against the ridge alone.
+  const part::TriangleHierarchy tree(ridge, 0);
+  class Ridge final : public machine::Obstacles {
+   public:
+    explicit Ridge(const part::TriangleHierarchy& t) : t_(t) {}
+    machine::HeadHit within(const Vec3& c, double r) const override {
+      return t_.any_within(c, r) ? machine::HeadHit::material : machine::HeadHit::none;
+    }
+   private:
+    const part::TriangleHierarchy& t_;
+  } obstacles(tree);
+  const auto& m = plan.moves;
+  int crossings = 0;
+  for (std::size_t i = 1; i < m.size(); ++i) {
+    if (m[i].kind != Move::Kind::Travel || m[i - 1].kind != Move::Kind::Travel || m[i].tip.x() * m[i - 1].tip.x() >= 0)
+      continue;
+    ++crossings;
+    const machine::HeadPose a{m[i - 1].tip, m[i - 1].axis}, b{m[i].tip, m[i].axis};
+    for (int s = 0; s <= 400; ++s)
+      EXPECT_EQ(with.head->check(machine::interpolate(a, b, s / 400.0), obstacles), machine::HeadHit::none) << s;
+    // And the 2 mm lift the tip alone takes would have hit.
+    const machine::HeadPose low_a{a.tip - 2 * lean, lean}, low_b{b.tip - 2 * lean, lean};
+    int hits = 0;
+    for (int s = 0; s <= 400; ++s) hits += with.head->check(machine::interpolate(low_a, low_b, s / 400.0), obstacles) != machine::HeadHit::none;
+    EXPECT_GT(hits, 0);
+  }
+  EXPECT_EQ(crossings, 1);
 }
 
 TEST(Travel, PatchesOfOnePrintPositionGoNearestFirst) {
@@ -659,7 +723,7 @@ double last_feed(const std::string& text) {
 TEST(MachineCode, InverseTimeFeedOfAKnownMove) {
   // 10 mm at 600 mm/min take one second: G93's F is 1 / (1/60 min) = 60.
   MachineCodeOptions o;
-  o.machine = machine(TableKind::BC);
+  o.machine = table_machine(TableKind::BC);
   o.inverse_time = true;
   const auto moves = one_move(Vec3(0, 0, 1), Vec3::UnitZ(), Vec3(10, 0, 1), Vec3::UnitZ(), 600);
   const MachineCode code = write_machine_gcode(moves, o, GStarSetup{});
@@ -675,7 +739,7 @@ TEST(MachineCode, PlainFeedIsCompensatedForTheTableMotion) {
   // The tip moves 10 mm while the table tilts by 20°: the machine's linear axes travel farther
   // than 10 mm (the part swings about the tilt axis 60 mm below), and F must make that take as long as 10 mm at 600 mm/min.
   MachineCodeOptions o;
-  o.machine = machine(TableKind::BC);
+  o.machine = table_machine(TableKind::BC);
   o.tolerance = 1e3;  // one line, so the F is that of the whole move
   const auto moves = one_move(Vec3(0, 0, 1), Vec3::UnitZ(), Vec3(10, 0, 1), axis_at(20 * kDeg, 0), 600);
   const MachineCode code = write_machine_gcode(moves, o, GStarSetup{});
@@ -688,7 +752,7 @@ TEST(MachineCode, PlainFeedIsCompensatedForTheTableMotion) {
 
 TEST(MachineCode, MovesAreSubdividedToKeepTheTipOnTheSegment) {
   MachineCodeOptions o;
-  o.machine = machine(TableKind::AC);
+  o.machine = table_machine(TableKind::AC);
   const auto moves = one_move(Vec3(30, 20, 1), axis_at(5 * kDeg, 0.5), Vec3(40, 20, 1), axis_at(45 * kDeg, 2.0), 600);
   const MachineCode code = write_machine_gcode(moves, o, GStarSetup{});
   EXPECT_GT(code.added_by_subdivision, 3u);
@@ -702,7 +766,7 @@ TEST(MachineCode, MovesAreSubdividedToKeepTheTipOnTheSegment) {
 
 TEST(MachineCode, APoseBeyondALimitStopsWithTheLayerAndMove) {
   MachineCodeOptions o;
-  o.machine = machine(TableKind::BC);
+  o.machine = table_machine(TableKind::BC);
   o.machine.tilt_min = -30 * kDeg;
   o.machine.tilt_max = 30 * kDeg;
   o.source = "print.gcode";
@@ -731,7 +795,7 @@ TEST(MachineCode, ReplayOfAWholeDomeReproducesTheGStarCode) {
   for (TableKind kind : {TableKind::BC, TableKind::AC})
     for (bool g93 : {false, true}) {
       MachineCodeOptions o;
-      o.machine = machine(kind);
+      o.machine = table_machine(kind);
       o.inverse_time = g93;
       const MachineCode code = write_machine_gcode(written, o, GStarSetup{});
       const ReplayReport r = replay_machine_gcode(code.text, written, o.machine);
@@ -852,4 +916,20 @@ TEST(RunSummary, WarnsWhenCurvedIsNoBetterThanPlanarAndGivesTheVerdict) {
   EXPECT_NE(run::plan_rejection(overhangs, "out")->find("--set slice.layers=volume"), std::string::npos);
   overhangs["layers"]["method"] = "volume";
   EXPECT_EQ(run::plan_rejection(overhangs, "out")->find("slice.layers=volume"), std::string::npos);
+}
+
+// A path with points no supported axis keeps the head clear of rejects the plan (exit 3) unless
+// machine.accept_collisions was set (collision.accepted), whatever the verifier said.
+TEST(RunSummary, UnresolvedCollisionsRejectThePlanUnlessAccepted) {
+  auto report = nlohmann::json::parse(R"({"collision": {"checked": 100, "repaired": 7, "unresolved": 2, "accepted": false},
+                                          "verify": {"verdict": "pass", "accepted": false}})");
+  const auto rejection = run::plan_rejection(report, "out");
+  ASSERT_TRUE(rejection);
+  EXPECT_NE(rejection->find("out/path.h5: the head cannot be kept clear at 2 points"), std::string::npos) << *rejection;
+  EXPECT_NE(rejection->find("machine.accept_collisions=true"), std::string::npos) << *rejection;
+  report["collision"]["accepted"] = true;
+  EXPECT_FALSE(run::plan_rejection(report, "out"));
+  report["collision"]["accepted"] = false;
+  report["collision"]["unresolved"] = 0;
+  EXPECT_FALSE(run::plan_rejection(report, "out"));
 }
