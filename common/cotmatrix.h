@@ -2,6 +2,7 @@
 // The cotangent Laplacian and the lumped mass matrix of a triangle mesh (Eq. 8's weights).
 #include <Eigen/Sparse>
 
+#include "intrinsic_delaunay.h"
 #include "mesh.h"
 
 namespace isolayer {
@@ -13,5 +14,10 @@ Eigen::SparseMatrix<double> cotmatrix(const TriangleMesh& mesh);
 
 // Barycentric lumped mass: a third of each incident face's area on the diagonal (n).
 Eigen::VectorXd lumped_mass(const TriangleMesh& mesh);
+
+// The same two matrices of a triangulation known by its lengths (an intrinsic Delaunay one:
+// every edge weight then non-negative); n the vertex count (vertices no face uses get zeros).
+Eigen::SparseMatrix<double> cotmatrix(const IntrinsicTriangulation& triangulation, Eigen::Index n);
+Eigen::VectorXd lumped_mass(const IntrinsicTriangulation& triangulation, Eigen::Index n);
 
 }  // namespace isolayer

@@ -2,9 +2,12 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "cotmatrix.h"
+#include "intrinsic_delaunay.h"
 #include "mesh_geometry.h"
 
 namespace isolayer {
@@ -29,28 +32,30 @@ void restrict(const Eigen::SparseMatrix<double>& A, const std::vector<int>& free
   A_ff.setFromTriplets(t.begin(), t.end());
 }
 
-// The integrated divergence per vertex of X = sign · ∇f / |∇f| (one unit vector per face).
-Eigen::VectorXd normalized_gradient_divergence(const TriangleMesh& m, const Eigen::VectorXd& f, double sign) {
-  Eigen::VectorXd div = Eigen::VectorXd::Zero(m.V.rows());
+// The integrated divergence per vertex of X = sign · ∇f / |∇f| (one unit vector per face),
+// each face laid out in its own plane from its lengths, so it serves an intrinsic
+// triangulation as well as the mesh's own.
+Eigen::VectorXd normalized_gradient_divergence(const IntrinsicTriangulation& m, Eigen::Index n,
+                                               const Eigen::VectorXd& f, double sign) {
+  Eigen::VectorXd div = Eigen::VectorXd::Zero(n);
   for (Eigen::Index face = 0; face < m.F.rows(); ++face) {
+    if (!(intrinsic_area(m, face) > 0)) continue;
     const int idx[3] = {m.F(face, 0), m.F(face, 1), m.F(face, 2)};
-    const Eigen::Vector3d p[3] = {m.V.row(idx[0]), m.V.row(idx[1]), m.V.row(idx[2])};
-    const Eigen::Vector3d nrm = (p[1] - p[0]).cross(p[2] - p[0]);
-    const double area2 = nrm.norm();
-    if (area2 <= 0) continue;
-    const Eigen::Vector3d N = nrm / area2;
-    Eigen::Vector3d grad = Eigen::Vector3d::Zero();
-    for (int k = 0; k < 3; ++k) grad += f(idx[k]) * N.cross(p[(k + 2) % 3] - p[(k + 1) % 3]);
+    const double l0 = m.L(face, 0), l1 = m.L(face, 1), l2 = m.L(face, 2);
+    const double x = (l1 * l1 + l2 * l2 - l0 * l0) / (2 * l2);
+    const Eigen::Vector2d p[3] = {{0, 0}, {l2, 0}, {x, std::sqrt(std::max(0.0, l1 * l1 - x * x))}};
+    Eigen::Vector2d grad = Eigen::Vector2d::Zero();
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector2d e = p[(k + 2) % 3] - p[(k + 1) % 3];
+      grad += f(idx[k]) * Eigen::Vector2d(-e.y(), e.x());  // N × e, the face counter-clockwise
+    }
     const double g = grad.norm();
     if (g <= 0) continue;
-    const Eigen::Vector3d X = sign * grad / g;
+    const Eigen::Vector2d X = sign * grad / g;
     for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3d e1 = p[(k + 1) % 3] - p[k], e2 = p[(k + 2) % 3] - p[k];
+      const Eigen::Vector2d e1 = p[(k + 1) % 3] - p[k], e2 = p[(k + 2) % 3] - p[k];
       // cot of the angles opposite e1 (at corner k+2) and e2 (at corner k+1)
-      const Eigen::Vector3d a1 = p[k] - p[(k + 2) % 3], b1 = p[(k + 1) % 3] - p[(k + 2) % 3];
-      const Eigen::Vector3d a2 = p[k] - p[(k + 1) % 3], b2 = p[(k + 2) % 3] - p[(k + 1) % 3];
-      const double cot1 = a1.dot(b1) / a1.cross(b1).norm(), cot2 = a2.dot(b2) / a2.cross(b2).norm();
-      div(idx[k]) += 0.5 * (cot1 * e1.dot(X) + cot2 * e2.dot(X));
+      div(idx[k]) += 0.5 * (intrinsic_cot(m, face, (k + 2) % 3) * e1.dot(X) + intrinsic_cot(m, face, (k + 1) % 3) * e2.dot(X));
     }
   }
   return div;
@@ -70,8 +75,9 @@ Eigen::VectorXd heat_geodesics(const TriangleMesh& m, const std::vector<int>& so
   Eigen::VectorXd phi = Eigen::VectorXd::Zero(n);
   if (free_count == 0) return phi;
 
-  const Eigen::SparseMatrix<double> K = cotmatrix(m);
-  const Eigen::VectorXd M = lumped_mass(m);
+  const IntrinsicTriangulation tri = options.intrinsic_delaunay ? intrinsic_delaunay(m) : intrinsic_triangulation(m);
+  const Eigen::SparseMatrix<double> K = cotmatrix(tri, n);
+  const Eigen::VectorXd M = lumped_mass(tri, n);
   const double h = mean_edge_length(m);
   const double t = options.time_factor * h * h;
 
@@ -92,7 +98,7 @@ Eigen::VectorXd heat_geodesics(const TriangleMesh& m, const std::vector<int>& so
   for (Eigen::Index i = 0; i < n; ++i)
     if (free_index[static_cast<std::size_t>(i)] >= 0) u(i) = u_free(free_index[static_cast<std::size_t>(i)]);
 
-  Eigen::VectorXd div = normalized_gradient_divergence(m, u, -1.0);
+  Eigen::VectorXd div = normalized_gradient_divergence(tri, n, u, -1.0);
   // Poisson: K φ = -div with φ = 0 on the sources (the constant fixed by the whole set).
   solver.factorize(poisson_ff);
   if (solver.info() != Eigen::Success) throw std::runtime_error("heat_geodesics: Poisson factorisation failed");
@@ -108,7 +114,7 @@ Eigen::VectorXd heat_geodesics(const TriangleMesh& m, const std::vector<int>& so
   // Refinement: the Poisson fit of a unit field whose direction is noisy (irregular
   // triangles) shortens it, so δ* comes out a few per cent short. Normalising ∇φ and
   // integrating again removes most of that bias; each pass reuses the factorisation.
-  for (int k = 0; k < options.refinements; ++k) solve_poisson(normalized_gradient_divergence(m, phi, 1.0));
+  for (int k = 0; k < options.refinements; ++k) solve_poisson(normalized_gradient_divergence(tri, n, phi, 1.0));
   return phi;
 }
 

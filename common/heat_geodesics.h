@@ -22,6 +22,13 @@ struct HeatGeodesicsOptions {
   // exact geodesics on the real models they double the error (bunny: mean 0.40 -> 0.80 mm),
   // so the default is the plain heat method.
   int refinements = 0;
+  // Solve on the intrinsic Delaunay triangulation (intrinsic_delaunay.h) instead of the
+  // mesh's own. On a mesh with strongly obtuse triangles the extrinsic cotangent weights go
+  // negative, M + tK loses the maximum principle, and the heat u — about e^(-d/√t), 1e-9 at
+  // 20 mm with t = h² — comes out negative far from the sources; its gradient then points
+  // backwards and the distance collapses (a bunny volume-layer patch: 422 of 2944 vertices
+  // with u < 0, distance max 13.9 mm against ~21). The Delaunay weights are never negative.
+  bool intrinsic_delaunay = false;
 };
 
 // Distance from every vertex to the nearest source vertex along the surface; exactly 0 on

@@ -25,7 +25,7 @@ struct PathOptions {
   AxisCone axis_cone;               // the axes the machine reaches and the HT cone about q' -> q
   int axis_candidates = 60;         // supported axes tried per point whose head is not clear (besides q' -> q)
   RingOrderOptions order;
-  HeatGeodesicsOptions geodesics;
+  HeatGeodesicsOptions geodesics{.intrinsic_delaunay = true};  // the in-layer distance (rings.h)
 };
 
 // One layer patch as the slice stage left it.

@@ -23,12 +23,17 @@ struct Ring {
 
 struct RingOptions {
   double step_over = 1.0;  // s_d, mm
-  HeatGeodesicsOptions geodesics;
+  HeatGeodesicsOptions geodesics{.intrinsic_delaunay = true};
 };
 
-// Geodesic distance from the boundary vertices (0 there). Throws when there are none.
+// Geodesic distance from the boundary vertices (0 there), by the heat method on the intrinsic
+// Delaunay triangulation by default: layer patches cut from the volume's tetrahedra have
+// strongly obtuse triangles (angles to ~170°), on which the mesh's own cotangent weights
+// made the distance collapse (heat_geodesics.h).
+// @param layer the layer patch, mm; @param on_boundary one flag per vertex.
+// @throw std::invalid_argument when no vertex is on the boundary.
 Eigen::VectorXd boundary_distance(const TriangleMesh& layer, const std::vector<bool>& on_boundary,
-                                  const HeatGeodesicsOptions& options = {});
+                                  const HeatGeodesicsOptions& options = {.intrinsic_delaunay = true});
 
 // Every ring of the layer, level by level, with `carried` (one row per vertex) interpolated
 // linearly along the crossed edges. Rings that collapse to fewer than 3 points are skipped.
