@@ -133,6 +133,7 @@ nlohmann::json report(const std::vector<path::PatchStatistics>& st, const path::
     t.points += s.points, t.strokes += s.strokes, t.links += s.links, t.rings += s.rings;
     t.thickness_in_bounds += s.thickness_in_bounds, t.degenerate_axes += s.degenerate_axes, t.length += s.length;
     t.steered_axes += s.steered_axes;
+    t.ring_gap = std::max(t.ring_gap, s.ring_gap);
     t.max_tilt = std::max(t.max_tilt, s.max_tilt);
     t.max_turn_raw = std::max(t.max_turn_raw, s.max_turn_raw);
     t.max_turn_smoothed = std::max(t.max_turn_smoothed, s.max_turn_smoothed);
@@ -152,6 +153,7 @@ nlohmann::json report(const std::vector<path::PatchStatistics>& st, const path::
                {"fraction_thickness_in_bounds", t.points ? double(t.thickness_in_bounds) / double(t.points) : 1.0},
                {"degenerate_axes", t.degenerate_axes},
                {"steered_axes", t.steered_axes},
+               {"max_ring_gap_mm", t.ring_gap},
                {"max_tilt_deg", t.max_tilt * deg},
                {"max_axis_turn_deg", {{"raw", t.max_turn_raw * deg}, {"smoothed", t.max_turn_smoothed * deg}}}};
   return j;

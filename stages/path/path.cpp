@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "error.h"
 #include "orientation.h"
@@ -67,6 +68,25 @@ void add_pass_strokes(const std::vector<PointPlan>& points, int j, int n, Pass& 
 
 double degrees(double rad) { return rad * 180 / M_PI; }
 
+std::string position(const Vec3& q) {
+  return "(" + std::to_string(q.x()) + ", " + std::to_string(q.y()) + ", " + std::to_string(q.z()) + ")";
+}
+
+// Beads s_d wide on the rings leave no hole wider than s_d where every vertex lies within
+// s_d of a ring or the boundary (ring_coverage.h); the search reaches 3 s_d to say how far.
+void check_coverage(const LayerPatchView& patch, const std::vector<Ring>& rings, double step_over,
+                    PatchStatistics& st) {
+  const RingCoverage c = ring_coverage(*patch.mesh, *patch.on_boundary, rings, 3 * step_over);
+  st.ring_gap = c.vertex < 0 ? 0.0 : c.farthest;
+  if (c.within(step_over)) return;
+  const Vec3 q = patch.mesh->V.row(c.vertex).transpose();
+  throw InputError("layer " + std::to_string(patch.order) + " (δ = " + std::to_string(patch.delta) + " mm), patch " +
+                   std::to_string(patch.index) + ": the rings leave a hole at " + position(q) + ", " +
+                   (std::isfinite(c.farthest) ? std::to_string(c.farthest) + " mm" : "more than " + std::to_string(3 * step_over) + " mm") +
+                   " from every ring and the patch boundary, beyond the step-over s_d = " + std::to_string(step_over) +
+                   " mm (the in-layer distance from the boundary is wrong there)");
+}
+
 // Brings every axis of a stroke within the tilt limit (steered_axis), before post's
 // kinematics would find it beyond the table's reach.
 void steer_axes(Stroke& s, const std::vector<Vec3>& raw_axes, const Pass& pass, std::size_t stroke, const AxisCone& cone,
@@ -119,6 +139,7 @@ std::vector<Pass> plan_patch(const LayerPatchView& patch, const Vec3& start, con
   const Eigen::VectorXd distance = boundary_distance(mesh, *patch.on_boundary, o.geodesics);
   const std::vector<Ring> ring_list = rings(mesh, distance, offset, {o.step_over, o.geodesics});
   st.rings = ring_list.size();
+  check_coverage(patch, ring_list, o.step_over, st);
   const std::vector<RawStroke> raw = order_rings(ring_list, start, o.order);
 
   std::vector<std::vector<PointPlan>> planned;

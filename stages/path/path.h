@@ -11,6 +11,7 @@
 #include "mesh.h"
 #include "orientation.h"
 #include "ring_order.h"
+#include "ring_coverage.h"
 #include "rings.h"
 #include "toolpath.h"
 
@@ -50,6 +51,7 @@ struct PatchStatistics {
   double max_tilt = 0;                  // radians from +Z, of the axes as planned (after steering and clearance)
   double max_turn_raw = 0, max_turn_smoothed = 0;  // radians between consecutive axes
   double length = 0;
+  double ring_gap = 0;                  // mm: the farthest a vertex lies from every ring and the boundary (ring_coverage)
   ClearanceFigures clearance;           // empty where the patch had no HeadClearance
 };
 
@@ -60,6 +62,9 @@ struct PatchStatistics {
 // @throw InputError naming the layer, patch, pass, stroke, point and angles where an axis
 // cannot be brought within the tilt limit and the HT cone about q' -> q at once (the machine
 // could not print the point; post would find out only after the whole plan is made).
+// @throw InputError naming the layer, patch and position where the rings leave a hole: a
+// vertex farther than s_d from every ring and the boundary (ring_coverage.h), which a wrong
+// in-layer distance would cause; the layer is not printed with the hole.
 std::vector<Pass> plan_patch(const LayerPatchView& patch, const Eigen::Vector3d& start, const PathOptions& options,
                              PatchStatistics* statistics = nullptr);
 
