@@ -2,7 +2,9 @@
 // The intrinsic Delaunay triangulation of a triangle mesh (Bobenko & Springborn 2007; Sharp,
 // Soliman & Crane 2019): the same vertices and the same metric, but edges flipped, as
 // geodesics on the surface, until every edge is locally Delaunay (its two opposite angles sum
-// to at most π). Its cotangent Laplacian has no negative edge weight, so it satisfies the
+// to at most π). Its cotangent Laplacian has no negative weight on an interior edge (a
+// boundary edge keeps its one opposite angle, obtuse or not), so with the boundary held fixed
+// (the in-layer distance's sources) it satisfies the
 // discrete maximum principle: a heat flow with positive boundary values stays positive
 // everywhere. The extrinsic cotangent Laplacian of a mesh with strongly obtuse triangles does
 // not (see heat_geodesics.h for what that did to the in-layer distance).

@@ -53,3 +53,4 @@ isolayer_test(test_inspect SOURCES test_inspect.cpp LIBS isolayer_test_external 
 target_include_directories(test_inspect PRIVATE ${HDF5_INCLUDE_DIRS})
 isolayer_test(test_viewer SOURCES test_viewer.cpp LIBS isolayer_test_external isolayer_viewer nlohmann_json::nlohmann_json)
 isolayer_test(test_verify SOURCES test_verify.cpp test_bead_support.cpp LIBS isolayer_verify)
+isolayer_test(test_ring_distance SOURCES test_ring_distance.cpp LIBS isolayer_path)
