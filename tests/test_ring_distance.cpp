@@ -11,8 +11,10 @@
 #include <sstream>
 
 #include "cotmatrix.h"
+#include "error.h"
 #include "intrinsic_delaunay.h"
 #include "mesh_geometry.h"
+#include "path.h"
 #include "ring_coverage.h"
 #include "rings.h"
 
@@ -231,11 +233,11 @@ TEST(InLayerDistance, VolumeLayerPatchRingsAreOneStepOverApart) {
     return Figures{quantile(s, 0.1), quantile(s, 0.5), quantile(s, 0.9),
                    path::ring_coverage(m, boundary, rings, 3 * s_d).farthest};
   };
-  // With the mesh's own weights the rings drift apart (measured: a fifth of the spacings
-  // beyond 1.3 s_d, a vertex 2.0 mm from every ring), and the coverage check sees it.
+  // With the mesh's own weights the rings drift apart (measured: spacings 0.65 / 1.05 / 1.96 s_d
+  // at 5 / 50 / 95 %, a vertex 2.0 mm from every ring), and the coverage check sees it.
   const Figures bad = figures(extrinsic());
   EXPECT_GT(bad.q90, 1.1 * s_d);
-  EXPECT_GT(bad.coverage, s_d);
+  EXPECT_GT(bad.coverage, 1.5 * s_d);  // the path stage's limit (plan_patch)
   // Intrinsic Delaunay: measured spacings 0.93 / 1.00 / 1.10 s_d at 5 / 50 / 95 %, farthest
   // vertex 0.87 mm from every ring.
   const Figures good = figures({.intrinsic_delaunay = true});
@@ -268,4 +270,34 @@ TEST(InLayerDistance, IntrinsicDelaunayKeepsTheMetricAndMakesEveryWeightNonNegat
   for (Eigen::Index f = 0; f < t.F.rows(); ++f)
     for (int k = 0; k < 3; ++k)
       EXPECT_NEAR(t.L(f, k), (m.V.row(t.F(f, (k + 1) % 3)) - m.V.row(t.F(f, (k + 2) % 3))).norm(), 1e-9);
+}
+
+// The path stage refuses the holed layer instead of printing it: InputError naming the layer,
+// the patch and the position.
+TEST(InLayerDistance, PlanPatchRefusesRingsThatLeaveAHole) {
+  const TriangleMesh m = read_obj(std::string(ISOLAYER_SOURCE_DIR) + "/tests/data/layers/bunny_volume_layer26.obj");
+  const std::vector<bool> boundary = boundary_vertices(m);
+  Points3 support = m.V;
+  support.col(2).array() -= 0.5;  // a layer 0.5 mm above the previous one
+  path::LayerPatchView patch;
+  patch.order = 26;
+  patch.delta = 13.5;
+  patch.index = 26;
+  patch.mesh = &m;
+  patch.on_boundary = &boundary;
+  patch.support = &support;
+  path::PathOptions o;
+  path::PatchStatistics st;
+  EXPECT_FALSE(path::plan_patch(patch, Eigen::Vector3d::Zero(), o, &st).empty());
+  EXPECT_LT(st.ring_gap, 1.0);
+  o.geodesics = extrinsic();
+  try {
+    (void)path::plan_patch(patch, Eigen::Vector3d::Zero(), o, &st);
+    ADD_FAILURE() << "the holed patch was planned";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("layer 26"), std::string::npos) << what;
+    EXPECT_NE(what.find("patch 26"), std::string::npos) << what;
+    EXPECT_NE(what.find("hole at ("), std::string::npos) << what;
+  }
 }

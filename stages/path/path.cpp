@@ -72,18 +72,23 @@ std::string position(const Vec3& q) {
   return "(" + std::to_string(q.x()) + ", " + std::to_string(q.y()) + ", " + std::to_string(q.z()) + ")";
 }
 
-// Beads s_d wide on the rings leave no hole wider than s_d where every vertex lies within
-// s_d of a ring or the boundary (ring_coverage.h); the search reaches 3 s_d to say how far.
+// Inside the innermost ring the rings leave, by design, up to s_d uncovered to the ridge (the
+// next level is not reached); the distance's own error adds to that (measured at most 1.16 s_d
+// on the 642 patches of the bunny, kitten and y_branch on surface layers and the bunny on volume
+// layers). The collapsed distance of the obtuse volume-layer patches left vertices 1.67-2.20 s_d
+// from every ring. So a vertex beyond 1.5 s_d is a hole (ring_coverage.h); the search reaches
+// 3 s_d to say how far.
 void check_coverage(const LayerPatchView& patch, const std::vector<Ring>& rings, double step_over,
                     PatchStatistics& st) {
   const RingCoverage c = ring_coverage(*patch.mesh, *patch.on_boundary, rings, 3 * step_over);
   st.ring_gap = c.vertex < 0 ? 0.0 : c.farthest;
-  if (c.within(step_over)) return;
+  const double limit = 1.5 * step_over;
+  if (c.within(limit)) return;
   const Vec3 q = patch.mesh->V.row(c.vertex).transpose();
   throw InputError("layer " + std::to_string(patch.order) + " (δ = " + std::to_string(patch.delta) + " mm), patch " +
                    std::to_string(patch.index) + ": the rings leave a hole at " + position(q) + ", " +
                    (std::isfinite(c.farthest) ? std::to_string(c.farthest) + " mm" : "more than " + std::to_string(3 * step_over) + " mm") +
-                   " from every ring and the patch boundary, beyond the step-over s_d = " + std::to_string(step_over) +
+                   " from every ring and the patch boundary, beyond 1.5 s_d = " + std::to_string(limit) +
                    " mm (the in-layer distance from the boundary is wrong there)");
 }
 

@@ -63,7 +63,7 @@ struct PatchStatistics {
 // cannot be brought within the tilt limit and the HT cone about q' -> q at once (the machine
 // could not print the point; post would find out only after the whole plan is made).
 // @throw InputError naming the layer, patch and position where the rings leave a hole: a
-// vertex farther than s_d from every ring and the boundary (ring_coverage.h), which a wrong
+// vertex farther than 1.5 s_d from every ring and the boundary (ring_coverage.h), which a wrong
 // in-layer distance would cause; the layer is not printed with the hole.
 std::vector<Pass> plan_patch(const LayerPatchView& patch, const Eigen::Vector3d& start, const PathOptions& options,
                              PatchStatistics* statistics = nullptr);

@@ -1,9 +1,9 @@
 #pragma once
 // Whether a layer patch's rings cover it (Section 3, Fig. 13): beads of width s_d centred on
 // rings s_d apart leave no gap when every point of the patch lies within s_d/2 of a ring or
-// of the boundary, and within s_d inside the innermost ring (whose centre region is at most
-// s_d across from it). A wrong in-layer distance shows as rings too far apart: points farther
-// than that from every ring — holes in the printed layer. The check measures straight-line
+// of the boundary, except inside the innermost ring, whose ridge may lie up to s_d from it.
+// A wrong in-layer distance shows as rings too far apart: points farther than that from
+// every ring — holes in the printed layer (the path stage's limit: path.h, plan_patch). The check measures straight-line
 // distances to the rings' segments and the boundary's edges, independently of the distance
 // field the rings came from.
 #include <Eigen/Core>
