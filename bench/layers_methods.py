@@ -35,7 +35,7 @@ def row(name, method, r, wall):
             f"{100 * ht['planar']['fraction_above']:.2f} % | {layers['rectifications']} | {layers['intersections']} "
             f"| {t['min']:.2f} / {t['max']:.2f} | {100 * v['volume_ratio']:.1f} % | {100 * v['coverage']:.1f} % "
             f"| {v['unsupported_area_mm2']:.0f} / {v['planar_unsupported_area_mm2']:.0f} "
-            f"| {c['material'] + c['plate']} of {c['head_poses']} | {v['verdict']} "
+            f"| {c['material'] + c['plate']} of {c.get('head_moves', c['head_poses'])} | {v['verdict']} "
             f"| {r['timing_s'].get('slice', 0):.1f} | {wall:.1f} |")
 
 

@@ -36,7 +36,7 @@ def row(name, r, wall):
     why = "; ".join(f.split(" (")[0] for f in v["failures"]) if v["failures"] else ""
     return (f"| {name} | {r['layers']['count']} | {100 * v['volume_ratio']:.1f} % | {100 * v['coverage']:.1f} % "
             f"| {100 * v['fraction_outside']:.2f} % | {v['unsupported_area_mm2']:.0f} / {v['planar_unsupported_area_mm2']:.0f} "
-            f"| {c['material'] + c['plate']} of {c['head_poses']} | {v['verdict']} | {r['timing_s'].get('verify', 0):.2f} "
+            f"| {c['material'] + c['plate']} of {c.get('head_moves', c['head_poses'])} | {v['verdict']} | {r['timing_s'].get('verify', 0):.2f} "
             f"| {wall:.1f} |")
 
 
@@ -49,7 +49,7 @@ def main():
     ap.add_argument("--reverify", help="verify again the plans kept in this folder by an earlier --keep")
     ap.add_argument("model", nargs="*", default=MODELS)
     a = ap.parse_args()
-    print("| model | layers | volume | coverage | outside | unsupported mm², curved / planar | collisions "
+    print("| model | layers | volume | coverage | outside | unsupported mm², curved / planar | colliding head moves "
           "| verdict | verify s | run s |")
     print("|---|---:|---:|---:|---:|---:|---:|---|---:|---:|")
     for m in a.model:
