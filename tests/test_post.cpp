@@ -899,6 +899,12 @@ TEST(RunSummary, WarnsWhenCurvedIsNoBetterThanPlanarAndGivesTheVerdict) {
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_EQ(lines[1], "warning: these curved layers are no better than planar ones by HT (6.64 % of boundary points above 1.50 "
                       "against 5.49 %); slice.layers=volume may do better");
+  // On volume layers the warning stands, without pointing to the method already in use (the
+  // layers key adds its line first).
+  auto on_volume = report;
+  on_volume["layers"] = {{"method", "volume"}};
+  EXPECT_EQ(run::summary_lines(on_volume)[2], "warning: these curved layers are no better than planar ones by HT (6.64 % of "
+                                              "boundary points above 1.50 against 5.49 %)");
   EXPECT_EQ(lines[2], "verify: volume 136.1 % of the part, coverage 92.9 %, outside 9.73 %, unsupported 443 mm² (planar 420), "
                       "collisions 3023: fail");
   const auto rejection = run::plan_rejection(report, "out");

@@ -72,7 +72,10 @@ std::vector<std::string> summary_lines(const nlohmann::json& r) {
         h["curved"].value("fraction_above", 0.0) > 0)
       lines.push_back("warning: these curved layers are no better than planar ones by HT (" + percent(h["curved"]) +
                       " of boundary points above " + number(h.value("threshold", 0.0), 2) + " against " +
-                      percent(h["planar"]) + "); slice.layers=volume may do better");
+                      percent(h["planar"]) + ")" +
+                      (at(r, "layers").is_object() && at(r, "layers").value("method", std::string()) == "volume"
+                           ? std::string()
+                           : std::string("; slice.layers=volume may do better")));
   }
   if (const auto& p = at(r, "path"); p.is_object())
     lines.push_back("path: " + number(p.value("length_mm", 0.0), 0) + " mm, " + p.value("points", nlohmann::json(0)).dump() +
