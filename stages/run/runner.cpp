@@ -176,11 +176,12 @@ std::optional<std::string> stale_reason(const std::filesystem::path& output, con
 }
 
 
-int exit_status_of(const std::function<int()>& body) {
+int exit_status_of(const std::function<int()>& body, const std::function<void()>& on_bad_input) {
   try {
     return body();
   } catch (const InputError& e) {
     if (*e.what()) std::cerr << "isolayer: " << e.what() << "\n";
+    if (on_bad_input) on_bad_input();
     return kExitBadInput;
   } catch (const IoError& e) {
     std::cerr << "isolayer: " << e.what() << "\n";
@@ -257,7 +258,12 @@ int run_pipeline(const RunOptions& o) {
   set_log_quiet(o.quiet);
   const auto start = std::chrono::steady_clock::now();
   bool created_dir = false;
-  try {
+  // Input refused: the run folder this run made goes again (nothing partial is left behind).
+  const auto remove_created_dir = [&] {
+    std::error_code ec;
+    if (created_dir) std::filesystem::remove(o.out_dir, ec);
+  };
+  return exit_status_of([&] {
     const PipelineConfig config = load_pipeline(o.pipeline, o.overrides);
     check_sections(config);
     (void)resolve_process_params(config);
@@ -349,18 +355,7 @@ int run_pipeline(const RunOptions& o) {
       return kExitPlanRejected;
     }
     return kExitOk;
-  } catch (const InputError& e) {
-    if (*e.what()) std::cerr << "isolayer: " << e.what() << "\n";
-    std::error_code ec;
-    if (created_dir) std::filesystem::remove(o.out_dir, ec);
-    return kExitBadInput;
-  } catch (const IoError& e) {
-    std::cerr << "isolayer: " << e.what() << "\n";
-    return kExitInternal;
-  } catch (const std::exception& e) {
-    std::cerr << "isolayer: internal error: " << e.what() << "\n";
-    return kExitInternal;
-  }
+  }, remove_created_dir);
 }
 
 }  // namespace isolayer::run

@@ -34,7 +34,8 @@ int run_pipeline(const RunOptions& options);
 // The exit status of a command's `body`: its own, or 2 with its one line on stderr for an
 // InputError (none for an empty message: the stage has said it), 1 with the system's reason for
 // an IoError (a full disk), 1 with "internal error" for anything else (DESIGN.md, "Command line").
-int exit_status_of(const std::function<int()>& body);
+// `on_bad_input` runs after an InputError's line (the runner removes a run folder it made).
+int exit_status_of(const std::function<int()>& body, const std::function<void()>& on_bad_input = {});
 
 // `isolayer verify DIR`: the verification stage alone on a finished run in options.out_dir
 // (its post.h5 with print.gcode beside it, and field.h5), its figures merged into
