@@ -210,7 +210,8 @@ double planar_unsupported_area(const TriangleMesh& part, double cell, double lay
   // a column cell of it is a box of one cell square by τ0.
   const std::size_t nc = std::size_t(f.dims[0]) * f.dims[1];
   std::vector<unsigned char> below(nc, 0), here(nc, 0), unsupported(nc, 0);
-  const double reach = (support.ht * layer + support.tolerance) * std::sqrt(1 - 1 / (support.ht * support.ht));  // widest
+  const CappedCone probe = support.below(Eigen::Vector3d::Zero(), -Eigen::Vector3d::UnitZ(), layer);
+  const double reach = probe.radius * probe.sin_half;  // the region's widest radius about its axis
   const int ring = static_cast<int>(std::ceil(reach / f.voxel + 0.5));
   std::size_t count = 0;
   for (std::size_t k = 0; k < layers; ++k) {

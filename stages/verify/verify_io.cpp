@@ -64,10 +64,10 @@ void write_verify(const std::filesystem::path& output, const VerifyResult& r, co
   w.write("blocks/gcode_line", line, "line of the block's ;LAYER: line in print.gcode (1-based)");
   w.write("blocks/samples", samples, "bead samples of the block");
   w.write("blocks/volume", volume, "filament volume the block deposits", "mm^3");
-  w.write("blocks/unsupported_area", unsupported, "bead footprint of the block without material below in the HT cone", "mm^2");
+  w.write("blocks/unsupported_area", unsupported, "bead footprint of the block beyond the support Eq. 1 allows (earlier material within HT·τ, inside the HT cone)", "mm^2");
   w.write("blocks/outside", outside, "bead samples of the block whose centre is outside the part");
   w.write("blocks/collisions", collisions, "moves of the block whose swept printhead hits material or the plate");
-  write_points(w, "unsupported", r.unsupported, "top edge points of beads without support (each stands for half a bead's footprint)");
+  write_points(w, "unsupported", r.unsupported, "top edge points of beads without support (each counts the width in from it that no support reaches)");
   write_points(w, "outside", r.outside, "centres of bead samples outside the part");
   write_points(w, "collisions", r.collisions, "where the printhead meets material (a voxel centre) or the tip where it meets the plate");
   h5::RowMatrix<double> centre(static_cast<Eigen::Index>(r.uncovered.size()), 3);
