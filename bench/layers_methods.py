@@ -14,15 +14,13 @@ stage's time and the whole run's. A run failing its verification (exit 3) is a r
 others; a part refused (exit 2) is a row with the reason; any other failure stops the script.
 """
 import argparse
-import json
 import os
-import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from run import ROOT  # noqa: E402
-from verify import MODELS  # noqa: E402
+from verify import MODELS, plan_one  # noqa: E402
 
 METHODS = ["surface", "volume"]
 
@@ -56,22 +54,8 @@ def main():
         for method in METHODS:
             with tempfile.TemporaryDirectory() as tmp:
                 out = os.path.join(a.keep, f"{name}-{method}") if a.keep else tmp
-                cmd = [os.path.join(a.build, "bin", "isolayer"), "run", path, "-o", out, "-q", "--force",
-                       "--set", f"slice.layers={method}"]
-                for s in a.set:
-                    cmd += ["--set", s]
-                p = subprocess.run(["/usr/bin/time", "-f", "%e"] + cmd, capture_output=True, text=True)
-                lines = p.stderr.strip().splitlines()
-                if p.returncode == 2:
-                    why = next((l for l in lines if l.startswith("isolayer-")), lines[0])
-                    print(f"| {name} | {method} | refused: {why} |", flush=True)
-                    continue
-                if p.returncode not in (0, 3):
-                    raise SystemExit(f"layers_methods.py: isolayer run {m} ({method}) failed (exit {p.returncode}):\n"
-                                     f"{p.stderr[-3000:]}")
-                with open(os.path.join(out, "report.json")) as f:
-                    print(row(name, method, json.load(f), float(lines[-1])), flush=True)
-
+                r, why, wall = plan_one(a.build, path, out, a.set + [f"slice.layers={method}"], "layers_methods.py")
+                print(f"| {name} | {method} | refused: {why} |" if why else row(name, method, r, wall), flush=True)
 
 if __name__ == "__main__":
     main()

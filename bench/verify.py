@@ -33,11 +33,27 @@ MODELS = ["bunny.obj", "kitten.obj", "y_branch.obj", "cow.obj", "ring.obj", "arc
 def row(name, r, wall):
     v = r["verify"]
     c = v["collisions"]
-    why = "; ".join(f.split(" (")[0] for f in v["failures"]) if v["failures"] else ""
     return (f"| {name} | {r['layers']['count']} | {100 * v['volume_ratio']:.1f} % | {100 * v['coverage']:.1f} % "
             f"| {100 * v['fraction_outside']:.2f} % | {v['unsupported_area_mm2']:.0f} / {v['planar_unsupported_area_mm2']:.0f} "
             f"| {c['material'] + c['plate']} of {c.get('head_moves', c['head_poses'])} | {v['verdict']} | {r['timing_s'].get('verify', 0):.2f} "
             f"| {wall:.1f} |")
+
+
+def plan_one(build, path, out, sets, script):
+    """`isolayer run PATH -o OUT` with each of SETS, timed. Returns (report, None, wall s) for a
+    plan (exit 0, or 3: failing its verification), (None, the refusal's line, wall s) for a part
+    refused (exit 2); any other exit stops SCRIPT."""
+    cmd = [os.path.join(build, "bin", "isolayer"), "run", path, "-o", out, "-q", "--force"]
+    for s in sets:
+        cmd += ["--set", s]
+    p = subprocess.run(["/usr/bin/time", "-f", "%e"] + cmd, capture_output=True, text=True)
+    lines = p.stderr.strip().splitlines()
+    if p.returncode == 2:
+        return None, next((l for l in lines if l.startswith("isolayer-")), lines[0]), float(lines[-1])
+    if p.returncode not in (0, 3):
+        raise SystemExit(f"{script}: isolayer run {' '.join(cmd[2:])} failed (exit {p.returncode}):\n{p.stderr[-3000:]}")
+    with open(os.path.join(out, "report.json")) as f:
+        return json.load(f), None, float(lines[-1])
 
 
 def main():
@@ -72,20 +88,8 @@ def main():
             continue
         with tempfile.TemporaryDirectory() as tmp:
             out = os.path.join(a.keep, name) if a.keep else tmp
-            cmd = [os.path.join(a.build, "bin", "isolayer"), "run", path, "-o", out, "-q", "--force"]
-            for s in a.set:
-                cmd += ["--set", s]
-            p = subprocess.run(["/usr/bin/time", "-f", "%e"] + cmd, capture_output=True, text=True)
-            lines = p.stderr.strip().splitlines()
-            if p.returncode == 2:
-                why = next((l for l in lines if l.startswith("isolayer-")), lines[0])
-                print(f"| {name} | refused: {why} |", flush=True)
-                continue
-            if p.returncode not in (0, 3):
-                raise SystemExit(f"verify.py: isolayer run {m} failed (exit {p.returncode}):\n{p.stderr[-3000:]}")
-            with open(os.path.join(out, "report.json")) as f:
-                print(row(name, json.load(f), float(lines[-1])), flush=True)
-
+            r, why, wall = plan_one(a.build, path, out, a.set, "verify.py")
+            print(f"| {name} | refused: {why} |" if why else row(name, r, wall), flush=True)
 
 if __name__ == "__main__":
     main()
