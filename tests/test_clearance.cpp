@@ -16,6 +16,7 @@
 #include "machine.h"
 #include "printhead.h"
 #include "mesh_geometry.h"
+#include "obstacles.h"
 #include "path.h"
 #include "shapes.h"
 #include "surface_trees.h"
@@ -235,17 +236,7 @@ TEST(Clearance, NoClearAxisInTheConeIsReportedUnresolved) {
 
 namespace {
 
-// One point of material: what lies within r of c is it or nothing.
-class PointObstacle final : public machine::Obstacles {
- public:
-  explicit PointObstacle(const Vec3& p) : p_(p) {}
-  machine::HeadHit within(const Vec3& c, double r) const override {
-    return (c - p_).norm() < r ? machine::HeadHit::material : machine::HeadHit::none;
-  }
-
- private:
-  Vec3 p_;
-};
+using test::PointObstacle;
 
 // The first pose of a sweep of `steps` equal steps that hits, or -1.
 int first_hit(const machine::HeadChecker& c, const machine::HeadPose& a, const machine::HeadPose& b, int steps,

@@ -824,7 +824,7 @@ TEST(PostFiles, SideFilesThatChangeMakeTheArtefactStale) {
   prov.params_hash = "p";
   prov.build = "b";
   prov.inputs_hash = inputs_hash({});
-  write_post(dir / "post.h5", files, "bc", 1.75, prov);
+  write_post(dir / "post.h5", files, "bc", 1.75, {}, prov);
   EXPECT_EQ(test::read_text(dir / "print.gcode"), files.gstar);
   EXPECT_EQ(test::read_text(dir / "print.bc.gcode"), files.machine->text);
   h5::Reader r(dir / "post.h5");
@@ -938,4 +938,10 @@ TEST(RunSummary, UnresolvedCollisionsRejectThePlanUnlessAccepted) {
   report["collision"]["accepted"] = false;
   report["collision"]["unresolved"] = 0;
   EXPECT_FALSE(run::plan_rejection(report, "out"));
+  // Post's travels without a clear route count too (its collision key adds them).
+  report["collision"]["unresolved"] = 3;
+  report["collision"]["travels_unresolved"] = 3;
+  const auto travels = run::plan_rejection(report, "out");
+  ASSERT_TRUE(travels);
+  EXPECT_NE(travels->find("out/post.h5: the head cannot be kept clear at 0 points and on 3 travels"), std::string::npos) << *travels;
 }

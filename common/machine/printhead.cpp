@@ -49,35 +49,56 @@ HeadPose interpolate(const HeadPose& a, const HeadPose& b, double s) {
   return p;
 }
 
+namespace {
+// A frustum eroded by t: the caps move in by t, the side by t along its normal, i.e. the
+// radius shrinks by t / cos(slant) at every height. False where nothing is left of it.
+template <class Solid>
+bool erode(const Frustum& f, double t, Solid& s) {
+  const double slope = (f.r1 - f.r0) / (f.z1 - f.z0);
+  const double cos_slant = 1 / std::sqrt(1 + slope * slope);
+  s.cos_slant = cos_slant;
+  s.eroded.z0 = f.z0 + t, s.eroded.z1 = f.z1 - t;
+  if (!(s.eroded.z1 > s.eroded.z0)) return false;  // thinner than twice the tolerance: nothing left of it
+  s.eroded.r0 = f.radius(s.eroded.z0) - t / cos_slant;
+  s.eroded.r1 = f.radius(s.eroded.z1) - t / cos_slant;
+  if (!(std::max(s.eroded.r0, s.eroded.r1) > 0)) return false;
+  if (s.eroded.r0 < 0 || s.eroded.r1 < 0) {  // a cone eroded past its apex: cut where the radius is 0
+    const double z = s.eroded.z0 + (0 - s.eroded.r0) / ((s.eroded.r1 - s.eroded.r0) / (s.eroded.z1 - s.eroded.z0));
+    (s.eroded.r0 < 0 ? s.eroded.z0 : s.eroded.z1) = z;
+    (s.eroded.r0 < 0 ? s.eroded.r0 : s.eroded.r1) = 0;
+  }
+  // First pieces about 1 mm high for a slim solid (their balls reach little beyond it, so a
+  // pose far from material is proved clear by one query each); as high as the solid is wide
+  // for a wide one.
+  s.slab = std::max(1.0, std::min(s.eroded.r0, s.eroded.r1));
+  return true;
+}
+}  // namespace
+
 HeadChecker::HeadChecker(const Printhead& head, const HeadCheckOptions& o) : envelope_(swept_envelope(head)), options_(o) {
   if (!(o.resolution > 0) || !(o.tolerance >= 0) || o.max_pieces < 1)
     throw std::invalid_argument("head check: the resolution must be positive, the tolerance not negative");
   reach_ = machine::reach(envelope_);
   const double t = o.tolerance;
-  for (const Frustum& f : envelope_) {
-    // Erosion by t: the caps move in by t, the side by t along its normal, i.e. the radius
-    // shrinks by t / cos(slant) at every height.
-    const double slope = (f.r1 - f.r0) / (f.z1 - f.z0);
-    const double cos_slant = 1 / std::sqrt(1 + slope * slope);
+  for (const Frustum& f : envelope_)
+    if (Solid s; erode(f, t, s)) swept_.push_back(s);
+  // The real solids: the nozzle (its own solid of revolution), the block as a box, the carriage
+  // about its own axis.
+  if (Solid s; erode(envelope_.front(), t, s)) oriented_.push_back(s);
+  if (head.block) {
     Solid s;
-    s.cos_slant = cos_slant;
-    s.eroded.z0 = f.z0 + t, s.eroded.z1 = f.z1 - t;
-    if (!(s.eroded.z1 > s.eroded.z0)) continue;  // thinner than twice the tolerance: nothing left of it
-    s.eroded.r0 = f.radius(s.eroded.z0) - t / cos_slant;
-    s.eroded.r1 = f.radius(s.eroded.z1) - t / cos_slant;
-    if (!(std::max(s.eroded.r0, s.eroded.r1) > 0)) continue;
-    if (s.eroded.r0 < 0 || s.eroded.r1 < 0) {  // a cone eroded past its apex: cut where the radius is 0
-      const double z = s.eroded.z0 + (0 - s.eroded.r0) / ((s.eroded.r1 - s.eroded.r0) / (s.eroded.z1 - s.eroded.z0));
-      (s.eroded.r0 < 0 ? s.eroded.z0 : s.eroded.z1) = z;
-      (s.eroded.r0 < 0 ? s.eroded.r0 : s.eroded.r1) = 0;
-    }
-    // First pieces about 1 mm high for a slim solid (their balls reach little beyond it, so a
-    // pose far from material is proved clear by one query each); as high as the solid is wide
-    // for a wide one.
-    s.slab = std::max(1.0, std::min(s.eroded.r0, s.eroded.r1));
-    solids_.push_back(s);
+    s.box = true;
+    s.lo = head.block->centre - 0.5 * head.block->size + Vec3::Constant(t);
+    s.hi = head.block->centre + 0.5 * head.block->size - Vec3::Constant(t);
+    if ((s.hi - s.lo).minCoeff() > 0) oriented_.push_back(s);
   }
-  if (solids_.empty()) throw std::invalid_argument("head check: the tolerance leaves nothing of the head");
+  if (head.carriage) {
+    const Carriage& c = *head.carriage;
+    Solid s;
+    s.offset = c.offset;
+    if (erode(Frustum{c.bottom, c.top, c.radius, c.radius}, t, s)) oriented_.push_back(s);
+  }
+  if (swept_.empty() || oriented_.empty()) throw std::invalid_argument("head check: the tolerance leaves nothing of the head");
 }
 
 double HeadChecker::drop(const Vec3& axis) const {
@@ -88,8 +109,8 @@ double HeadChecker::drop(const Vec3& axis) const {
   return d;
 }
 
-int HeadChecker::sweep_steps(const HeadPose& a, const HeadPose& b, double sweep_tolerance) const {
-  const double angle = std::atan2(a.axis.cross(b.axis).norm(), a.axis.dot(b.axis));
+int HeadChecker::sweep_steps(const HeadPose& a, const HeadPose& b, double sweep_tolerance, std::optional<double> turn) const {
+  const double angle = turn ? *turn : std::atan2(a.axis.cross(b.axis).norm(), a.axis.dot(b.axis));
   const double travel = (b.tip - a.tip).norm() + reach_ * angle;
   return std::max(1, static_cast<int>(std::ceil(travel / (2 * sweep_tolerance) - 1e-12)));
 }
@@ -97,25 +118,47 @@ int HeadChecker::sweep_steps(const HeadPose& a, const HeadPose& b, double sweep_
 HeadChecker::Posed HeadChecker::at(const HeadPose& pose) const {
   Posed p;
   p.checker_ = this;
-  p.pose_ = {pose.tip, pose.axis.normalized()};
+  p.pose_ = {pose.tip, pose.axis.normalized(), pose.x};
   return p;
 }
 
+namespace {
+// The tool frame's x and y axes in the part frame at a pose: the pose's own, or any pair
+// normal to the axis for the swept head.
+std::pair<Vec3, Vec3> radial_axes(const HeadPose& pose, const Vec3& axis) {
+  const Vec3 u = pose.x ? Vec3(*pose.x) : axis.unitOrthogonal();
+  return {u, axis.cross(u)};
+}
+}  // namespace
+
 bool HeadChecker::Posed::contains(const Vec3& p) const {
+  const auto [u, v] = radial_axes(pose_, pose_.axis);
   const Vec3 d = p - pose_.tip;
-  const double z = d.dot(pose_.axis), radial2 = (d - z * pose_.axis).squaredNorm();
-  for (const Solid& s : checker_->solids_) {
+  const Vec3 local(d.dot(u), d.dot(v), d.dot(pose_.axis));
+  for (const Solid& s : checker_->solids(pose_)) {
+    if (s.box) {
+      if ((local.array() >= s.lo.array()).all() && (local.array() <= s.hi.array()).all()) return true;
+      continue;
+    }
+    const double z = local.z();
     if (z < s.eroded.z0 || z > s.eroded.z1) continue;
     const double r = s.eroded.radius(z);
-    if (radial2 <= r * r) return true;
+    if ((local.head<2>() - s.offset).squaredNorm() <= r * r) return true;
   }
   return false;
 }
 
 bool HeadChecker::Posed::may_touch(const Vec3& c, double radius) const {
+  const auto [u, v] = radial_axes(pose_, pose_.axis);
   const Vec3 d = c - pose_.tip;
-  const double z = d.dot(pose_.axis), radial = (d - z * pose_.axis).norm();
-  for (const Solid& s : checker_->solids_) {
+  const Vec3 local(d.dot(u), d.dot(v), d.dot(pose_.axis));
+  for (const Solid& s : checker_->solids(pose_)) {
+    if (s.box) {  // the distance to the box
+      const Vec3 out = (s.lo - local).cwiseMax(local - s.hi).cwiseMax(0.0);
+      if (out.norm() <= radius) return true;
+      continue;
+    }
+    const double z = local.z(), radial = (local.head<2>() - s.offset).norm();
     if (z < s.eroded.z0 - radius || z > s.eroded.z1 + radius) continue;
     // Beside the side, the distance to it is (radial - R)·cos(slant); with the height clamped
     // to the solid and its caps ignored this is never more than the true distance.
@@ -126,10 +169,11 @@ bool HeadChecker::Posed::may_touch(const Vec3& c, double radius) const {
 }
 
 namespace {
-// A piece of a solid in the axis frame (height z, radius r from the axis, angle t about it):
-// z in [z0, z1], r in [r0, r1], t in [t0, t1]. A whole disc (r0 = 0, t1 - t0 = 2π) is centred
-// on the axis; a sector spans at most π/2, so that its farthest point from its centre is one of
-// its four corners.
+// A piece of a solid. Of a solid of revolution, in the frame of its axis (height z, radius r
+// from the axis, angle t about it): z in [z0, z1], r in [r0, r1], t in [t0, t1]. A whole disc
+// (r0 = 0, t1 - t0 = 2π) is centred on the axis; a sector spans at most π/2, so that its
+// farthest point from its centre is one of its four corners. Of the box, a sub-box in the tool
+// frame: x in [r0, r1], y in [t0, t1], z in [z0, z1].
 struct Piece {
   double z0, z1, r0, r1, t0, t1;
   bool disc;
@@ -139,7 +183,8 @@ struct Piece {
 
 HeadHit HeadChecker::check(const HeadPose& pose, const Obstacles& obstacles, std::size_t* queries) const {
   const Vec3 a = pose.axis.normalized(), tip = pose.tip;
-  const Vec3 u = a.unitOrthogonal(), v = a.cross(u);
+  const auto [u, v] = radial_axes(pose, a);
+  const std::vector<Solid>& solids = this->solids(pose);
   std::size_t asked = 0;
   const auto within = [&](const Vec3& c, double r) {
     ++asked;
@@ -152,9 +197,14 @@ HeadHit HeadChecker::check(const HeadPose& pose, const Obstacles& obstacles, std
   std::vector<Piece> stack;
   // The nozzle's slabs last on the stack, i.e. tried first, from its top down: a neighbour's
   // material meets the cone's wide end.
-  for (int k = static_cast<int>(solids_.size()) - 1; k >= 0; --k) {
-    const Frustum& f = solids_[std::size_t(k)].eroded;
-    const int slabs = std::max(1, int(std::ceil((f.z1 - f.z0) / solids_[std::size_t(k)].slab - 1e-9)));
+  for (int k = static_cast<int>(solids.size()) - 1; k >= 0; --k) {
+    const Solid& s = solids[std::size_t(k)];
+    if (s.box) {
+      stack.push_back({s.lo.z(), s.hi.z(), s.lo.x(), s.hi.x(), s.lo.y(), s.hi.y(), false, k});
+      continue;
+    }
+    const Frustum& f = s.eroded;
+    const int slabs = std::max(1, int(std::ceil((f.z1 - f.z0) / s.slab - 1e-9)));
     for (int j = 0; j < slabs; ++j) {
       const double z0 = f.z0 + (f.z1 - f.z0) * j / slabs, z1 = f.z0 + (f.z1 - f.z0) * (j + 1) / slabs;
       stack.push_back({z0, z1, 0, std::max(f.radius(z0), f.radius(z1)), 0, 2 * std::numbers::pi, true, k});
@@ -164,20 +214,43 @@ HeadHit HeadChecker::check(const HeadPose& pose, const Obstacles& obstacles, std
   while (!stack.empty()) {
     const Piece p = stack.back();
     stack.pop_back();
-    const Solid& s = solids_[std::size_t(p.solid)];
+    const Solid& s = solids[std::size_t(p.solid)];
+    const double zm = 0.5 * (p.z0 + p.z1), hz = 0.5 * (p.z1 - p.z0);
+    if (s.box) {
+      // A sub-box: its ball is the half-diagonal's; inscribed in the box about its centre, the
+      // ball up to the nearest face of the solid.
+      const Vec3 lo(p.r0, p.t0, p.z0), hi(p.r1, p.t1, p.z1), mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+      const Vec3 centre = tip + mid.x() * u + mid.y() * v + mid.z() * a;
+      const double bound = half.norm();
+      const HeadHit near = within(centre, bound);
+      if (near == HeadHit::none) continue;
+      if (2 * bound <= options_.resolution || ++pieces > options_.max_pieces) return done(near);
+      const double inner = std::min((mid - s.lo).minCoeff(), (s.hi - mid).minCoeff());
+      if (inner > 0)
+        if (const HeadHit in = within(centre, inner); in != HeadHit::none) return done(in);
+      Eigen::Index longest;
+      half.maxCoeff(&longest);
+      Piece l = p, h = p;
+      double* lo_end[3] = {&l.r1, &l.t1, &l.z1};
+      double* hi_start[3] = {&h.r0, &h.t0, &h.z0};
+      *lo_end[longest] = *hi_start[longest] = mid[longest];
+      stack.push_back(h);
+      stack.push_back(l);
+      continue;
+    }
     const Frustum& f = s.eroded;
     const double widest = std::max(f.radius(p.z0), f.radius(p.z1));
     if (!(p.r1 > p.r0) || !(p.r0 < widest)) continue;  // nothing of the solid in it
-    const double zm = 0.5 * (p.z0 + p.z1), hz = 0.5 * (p.z1 - p.z0);
+    const Vec3 axis_point = tip + s.offset.x() * u + s.offset.y() * v;  // where the solid's own axis leaves the tip's plane
     Vec3 centre;
     double planar, rm = 0;
     if (p.disc) {
-      centre = tip + zm * a;
+      centre = axis_point + zm * a;
       planar = p.r1;
     } else {
       const double tm = 0.5 * (p.t0 + p.t1);
       rm = 0.5 * (p.r0 + p.r1);
-      centre = tip + zm * a + rm * (std::cos(tm) * u + std::sin(tm) * v);
+      centre = axis_point + zm * a + rm * (std::cos(tm) * u + std::sin(tm) * v);
       double far2 = 0;
       for (const double r : {p.r0, p.r1})
         for (const double t : {p.t0, p.t1}) far2 = std::max(far2, rm * rm + r * r - 2 * rm * r * std::cos(t - tm));

@@ -7,15 +7,20 @@
 // The solids: the nozzle cone (a frustum from the tip), the heater block (a box, offset from the
 // axis as on an E3D V6-like hotend) and the heat sink or carriage (a cylinder).
 //
-// What is checked is the head swept about its axis: each solid replaced by the smallest solid
-// of revolution about the axis holding it (the block by the cylinder through its farthest
-// corner). On a tilting-rotary table the head's turn about its own axis, seen from the part,
-// is the table's: its two inverse-kinematics branches (tilt θ or -θ, the rotary angle half a
-// turn apart) turn the head half a turn about the axis, and near vertical the held rotary
-// angle leaves it anywhere, so only the swept head is clear for whichever branch post takes.
+// Two checks, by what is known of the head's turn about its own axis:
+//  - oriented (a pose with its tool frame's x axis, HeadPose::x): the real solids, the block
+//    as a box and the carriage as a cylinder about its own axis. On a tilting-rotary table the
+//    turn is the table's rotary solution (kinematics.h: its branch, its continuity, the
+//    singular hold), which the path stage, post's travels and the verifier all take from the
+//    one function post writes the machine file with.
+//  - swept (no x axis): each solid replaced by the smallest solid of revolution about the
+//    axis holding it (the block by the cylinder through its farthest corner). Used only where
+//    no machine orientation exists: machine.kinematics = none, and the path stage's axes
+//    within machine.singular_deg of vertical, where the held rotary angle depends on the
+//    strokes before. It holds the oriented head in every turn, so it is never less safe.
 //
-// The check covers the swept solids by pieces (cylindrical sectors in the frame of the axis:
-// heights, radii, angles), each inside a bounding ball about its centre, and with the ball
+// The check covers the solids by pieces (cylindrical sectors in the frame of a solid's axis:
+// heights, radii, angles; sub-boxes of the block), each inside a bounding ball about its centre, and with the ball
 // inscribed in its solid about that centre (the inscribed-sphere decomposition, refined where
 // needed): a piece whose bounding ball touches nothing is clear; one whose inscribed ball
 // touches something is a hit; otherwise it is split in two along its longest extent, down to
@@ -95,12 +100,19 @@ struct HeadCheckOptions {
 };
 
 struct HeadPose {
+  HeadPose() = default;
+  HeadPose(const Eigen::Vector3d& tip, const Eigen::Vector3d& axis, const std::optional<Eigen::Vector3d>& x = std::nullopt)
+      : tip(tip), axis(axis), x(x) {}
   Eigen::Vector3d tip = Eigen::Vector3d::Zero();   // mm, part frame
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ(); // unit, from the tip up the nozzle
+  // The tool frame's x axis in the part frame (unit, normal to `axis`): the head's turn about
+  // its axis (kinematics.h gives it). nullopt: unknown, the head is checked swept about its axis.
+  std::optional<Eigen::Vector3d> x;
 };
 
-// The point a fraction s of the way from `a` to `b`: the tip linearly, the axis along the great
-// circle (the table interpolates its angles, which post keeps within post.tolerance_mm of this).
+// The pose a fraction s of the way from `a` to `b` where the head's turn is unknown: the tip
+// linearly, the axis along the great circle; x is dropped (the swept check). Where the
+// machine's joints are known, kinematics.h's table_between interpolates as the controller does.
 HeadPose interpolate(const HeadPose& a, const HeadPose& b, double s);
 
 // The eroded envelope and the check of it at a pose. Thread-safe (no state changes after
@@ -119,15 +131,20 @@ class HeadChecker {
   // The number of equal steps to check a move from `a` to `b` by, so that no collision deeper
   // than tolerance + sweep_tolerance at a pose between two checked ones is missed: between
   // consecutive checked poses no point of the head moves farther than
-  // |Δtip| / n + reach · Δangle / n <= 2 · sweep_tolerance (a turn by δ about the tip moves a
-  // point at distance ρ by at most ρ·δ), so material deeper than tolerance + sweep_tolerance at
-  // an intermediate pose lies deeper than tolerance at the nearer checked pose, where it is
-  // found. At least 1 (both ends are checked).
+  // |Δtip| / n + reach · turn / n <= 2 · sweep_tolerance (a turn by δ about the tip moves a
+  // point at distance ρ, the block's farthest corner included, by at most ρ·δ), so material
+  // deeper than tolerance + sweep_tolerance at an intermediate pose lies deeper than tolerance
+  // at the nearer checked pose, where it is found. At least 1 (both ends are checked).
   // @param sweep_tolerance mm, positive
-  int sweep_steps(const HeadPose& a, const HeadPose& b, double sweep_tolerance) const;
+  // @param turn rad, a bound on the angle the head turns through over the move, the parameter
+  //        stepping evenly: the axes' angle for interpolate() (a great circle), table_turn()
+  //        for the table's joints moving linearly (table_between); default the axes' angle
+  int sweep_steps(const HeadPose& a, const HeadPose& b, double sweep_tolerance,
+                  std::optional<double> turn = std::nullopt) const;
 
   // The eroded head at a pose as a point set, for obstacles that are points (the verifier's
-  // voxel centres): exact containment, and a conservative test for a ball.
+  // voxel centres): exact containment, and a conservative test for a ball. Oriented where the
+  // pose has its x axis, else swept.
   class Posed {
    public:
     // Whether `p` lies in an eroded solid (deeper than the tolerance in the head).
@@ -151,13 +168,19 @@ class HeadChecker {
   const HeadCheckOptions& options() const { return options_; }
 
  private:
+  // An eroded solid: a frustum about an axis parallel to the nozzle's, `offset` from it in the
+  // tool frame (x, y), or a box [lo, hi] in the tool frame.
   struct Solid {
     Frustum eroded;
     double cos_slant = 1;  // the cosine of the side's angle to the axis
     double slab = 1;       // height of the first pieces
+    Eigen::Vector2d offset = Eigen::Vector2d::Zero();
+    bool box = false;
+    Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
   };
+  const std::vector<Solid>& solids(const HeadPose& pose) const { return pose.x ? oriented_ : swept_; }
   std::vector<Frustum> envelope_;
-  std::vector<Solid> solids_;
+  std::vector<Solid> swept_, oriented_;
   HeadCheckOptions options_;
   double reach_ = 0;
 };

@@ -26,7 +26,7 @@ std::vector<Vec3> cap_directions(double half_angle, int count) {
 
 std::optional<Vec3> nearest_clear_axis(const Vec3& tip, const Vec3& support, const Vec3& preferred,
                                        const std::vector<Vec3>& pattern, const AxisCone& cone,
-                                       const HeadClearance& clearance) {
+                                       const HeadClearance& clearance, machine::Branch solution) {
   const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), support);
   std::vector<std::pair<double, Vec3>> candidates;
   candidates.reserve(pattern.size());
@@ -38,7 +38,7 @@ std::optional<Vec3> nearest_clear_axis(const Vec3& tip, const Vec3& support, con
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const auto& x, const auto& y) { return x.first < y.first; });
   for (const auto& [angle, c] : candidates)
-    if (clearance.check(tip, c) == HeadHit::none) return c;
+    if (clearance.check(tip, c, solution) == HeadHit::none) return c;
   return std::nullopt;
 }
 
@@ -57,8 +57,22 @@ void clear_stroke_axes(Stroke& s, const std::vector<Vec3>& support, int half_win
   const std::vector<Vec3> paper = s.axes;
   fig.checked += n;
   std::vector<HeadHit> hit(n);
+  s.clear_branches.assign(n, 0);
   bool any = false;
-  for (std::size_t i = 0; i < n; ++i) any |= (hit[i] = clearance.check(s.positions[i], paper[i])) != HeadHit::none;
+  for (std::size_t i = 0; i < n; ++i) {
+    const BranchClearance c = clearance.branches(s.positions[i], paper[i]);
+    s.clear_branches[i] = c.clear;
+    hit[i] = c.hit;
+  }
+  // The solution each point will be printed in (a stroke keeps its solution): its axis must be
+  // clear in that one; none known (no table): in any.
+  const std::vector<machine::Branch> solutions = clearance.stroke_solutions(paper, s.clear_branches);
+  const auto solution = [&](std::size_t i) { return solutions.empty() ? machine::Branch::nearest : solutions[i]; };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!solutions.empty() && hit[i] == HeadHit::none && (s.clear_branches[i] & (solutions[i] == machine::Branch::positive ? 1 : 2)) == 0)
+      hit[i] = HeadHit::material;  // clear only in the other solution
+    any |= hit[i] != HeadHit::none;
+  }
   if (any) {
     // Where the paper's axis hits, the nearest supported clear axis (the target); elsewhere
     // the paper's axis is the target, clear as checked.
@@ -66,7 +80,7 @@ void clear_stroke_axes(Stroke& s, const std::vector<Vec3>& support, int half_win
     std::vector<bool> resolved(n, true);
     for (std::size_t i = 0; i < n; ++i) {
       if (hit[i] == HeadHit::none) continue;
-      const std::optional<Vec3> c = nearest_clear_axis(s.positions[i], support[i], paper[i], pattern, cone, clearance);
+      const std::optional<Vec3> c = nearest_clear_axis(s.positions[i], support[i], paper[i], pattern, cone, clearance, solution(i));
       if (!c) {
         resolved[i] = false;
         fig.unresolved.push_back(
@@ -83,7 +97,7 @@ void clear_stroke_axes(Stroke& s, const std::vector<Vec3>& support, int half_win
       Vec3 a = smoothed[i];
       if (a == paper[i]) continue;  // its window held no change: as checked
       for (const double f : {0.5, 1.0}) {
-        if (angle_between(a, Vec3::UnitZ()) <= cone.max_tilt && clearance.check(s.positions[i], a) == HeadHit::none)
+        if (angle_between(a, Vec3::UnitZ()) <= cone.max_tilt && clearance.check(s.positions[i], a, solution(i)) == HeadHit::none)
           break;
         a = f < 1 ? towards(smoothed[i], target[i], f) : target[i];
       }
@@ -92,6 +106,7 @@ void clear_stroke_axes(Stroke& s, const std::vector<Vec3>& support, int half_win
   }
   for (std::size_t i = 0; i < n; ++i) {
     const double change = angle_between(s.axes[i], paper[i]);
+    if (s.axes[i] != paper[i]) s.clear_branches[i] = clearance.branches(s.positions[i], s.axes[i]).clear;
     if (change > 0) ++fig.changed;
     fig.max_change = std::max(fig.max_change, change);
   }

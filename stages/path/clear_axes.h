@@ -25,10 +25,12 @@ std::vector<Eigen::Vector3d> cap_directions(double half_angle, int count);
 
 // The clear axis nearest to `preferred` among `pattern` turned onto `support` (unit q' -> q),
 // keeping those within cone.max_tilt of +Z; nullopt where none is clear.
+// @param solution the table's solution the head must be clear in (HeadClearance::check)
 // @param tip the nozzle tip, mm
 std::optional<Eigen::Vector3d> nearest_clear_axis(const Eigen::Vector3d& tip, const Eigen::Vector3d& support,
                                                   const Eigen::Vector3d& preferred, const std::vector<Eigen::Vector3d>& pattern,
-                                                  const AxisCone& cone, const HeadClearance& clearance);
+                                                  const AxisCone& cone, const HeadClearance& clearance,
+                                                  machine::Branch solution = machine::Branch::nearest);
 
 // A point where no supported axis keeps the head clear.
 struct UnresolvedAxis {
@@ -52,6 +54,7 @@ struct ClearanceFigures {
 // @param half_window the smoothing of Fig. 15 (points either side)
 // @param pass, stroke_index where the stroke is, for the unresolved records
 // @note the tips (stroke.positions) are not moved; an unresolved point keeps the paper's axis.
+//       Sets stroke.clear_branches for the final axes (HeadClearance::branches).
 void clear_stroke_axes(Stroke& stroke, const std::vector<Eigen::Vector3d>& support, int half_window,
                        const std::vector<Eigen::Vector3d>& pattern, const AxisCone& cone, const HeadClearance& clearance,
                        const Pass& pass, std::size_t stroke_index, ClearanceFigures& figures);

@@ -1,6 +1,7 @@
 #include "head_clearance.h"
 
 #include <cmath>
+#include <limits>
 
 namespace isolayer::path {
 
@@ -25,16 +26,75 @@ class HeadClearance::Near final : public machine::Obstacles {
 };
 
 HeadClearance::HeadClearance(std::vector<const part::TriangleHierarchy*> before, const machine::HeadChecker& checker,
-                             const machine::BuildPlate& plate)
-    : before_(std::move(before)), checker_(&checker), plate_(plate) {}
+                             const machine::BuildPlate& plate, const machine::MachineOptions* table)
+    : before_(std::move(before)), checker_(&checker), plate_(plate), table_(table) {}
 
-HeadHit HeadClearance::check(const Vec3& tip, const Vec3& axis) const {
+HeadHit HeadClearance::check_pose(const machine::HeadPose& pose) const {
   // The printed surfaces within reach of any point of the head (a ball about the tip).
   const double reach2 = checker_->reach() * checker_->reach();
   near_.clear();
   for (const part::TriangleHierarchy* t : before_)
-    if (t->box().squaredExteriorDistance(tip) < reach2) near_.push_back(t);
-  return checker_->check({tip, axis.normalized()}, Near(near_, plate_), &queries_);
+    if (t->box().squaredExteriorDistance(pose.tip) < reach2) near_.push_back(t);
+  return checker_->check(pose, Near(near_, plate_), &queries_);
+}
+
+std::array<std::optional<Vec3>, 2> HeadClearance::solution_axes(const Vec3& a) const {
+  if (!table_) return {};
+  return {machine::branch_x_axis(a, machine::Branch::positive, *table_), machine::branch_x_axis(a, machine::Branch::negative, *table_)};
+}
+
+HeadHit HeadClearance::check(const Vec3& tip, const Vec3& axis, machine::Branch branch) const {
+  const Vec3 a = axis.normalized();
+  auto x = solution_axes(a);
+  if (!x[0] && !x[1]) return check_pose({tip, a, std::nullopt});  // the swept head: no orientation known
+  if (branch == machine::Branch::positive) x[1].reset();
+  if (branch == machine::Branch::negative) x[0].reset();
+  HeadHit first = HeadHit::material;  // that solution is beyond the tilt limits
+  bool tried = false;
+  for (const auto& xb : x) {
+    if (!xb) continue;
+    const HeadHit h = check_pose({tip, a, *xb});
+    if (h == HeadHit::none) return h;
+    if (!tried) first = h, tried = true;
+  }
+  return first;
+}
+
+std::vector<machine::Branch> HeadClearance::stroke_solutions(const std::vector<Vec3>& axes, const std::vector<std::uint8_t>& clear) const {
+  if (!table_ || axes.empty()) return {};
+  std::vector<machine::ToolPose> poses;
+  for (const Vec3& a : axes) poses.push_back({Vec3::Zero(), a.normalized()});
+  std::vector<machine::Branch> best;
+  std::size_t best_bad = std::numeric_limits<std::size_t>::max();
+  for (const machine::Branch start : {machine::Branch::positive, machine::Branch::negative}) {
+    std::vector<machine::Branch> forced(poses.size(), machine::Branch::nearest);
+    forced.front() = start;
+    const machine::TableMotion t = machine::table_motion(poses, std::nullopt, *table_, forced);
+    if (t.failed) continue;
+    std::vector<machine::Branch> labels;
+    std::size_t bad = 0;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      labels.push_back(machine::branch_of(t.joints[i], *table_));
+      bad += (clear[i] & (labels.back() == machine::Branch::positive ? 1 : 2)) == 0;
+    }
+    if (bad < best_bad) best = std::move(labels), best_bad = bad;
+  }
+  return best;
+}
+
+BranchClearance HeadClearance::branches(const Vec3& tip, const Vec3& axis) const {
+  const Vec3 a = axis.normalized();
+  BranchClearance out;
+  out.hit = check_pose({tip, a, std::nullopt});
+  if (out.hit == HeadHit::none) return {3, HeadHit::none};  // the swept head holds every turn
+  const auto x = solution_axes(a);
+  for (int b = 0; b < 2; ++b) {
+    if (!x[std::size_t(b)]) continue;  // near vertical (the swept answer stands) or beyond the tilt limits
+    const HeadHit h = check_pose({tip, a, *x[std::size_t(b)]});
+    if (h == HeadHit::none) out.clear |= std::uint8_t(1u << b);
+  }
+  if (out.clear) out.hit = HeadHit::none;
+  return out;
 }
 
 }  // namespace isolayer::path

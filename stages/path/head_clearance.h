@@ -2,8 +2,9 @@
 // Whether the printhead, at a nozzle pose, stays clear of the material printed before the
 // layer patch being planned (the paper's first named limitation, Section 5, Fig. 28(a): local
 // interference) and of the build plate: the machine's head (common/machine/printhead.h: its
-// solids swept about the axis, eroded by the collision tolerance, covered by pieces refined
-// until clear or a hit) against these obstacles.
+// solids in the orientations the table's rotary solutions give, or swept about the axis where
+// none is known, eroded by the collision tolerance, covered by pieces refined until clear or a
+// hit) against these obstacles.
 //
 // The printed material is the union of the printed layers' top surfaces (slice.h5's final layer
 // meshes, one exact triangle hierarchy each, common/printed_part): material lies between
@@ -11,9 +12,12 @@
 // surface, and that is not wholly inside one layer, holds none. "Clear" is exact; a hit means
 // a printed surface or the plate within the checker's resolution of the eroded head.
 #include <Eigen/Core>
+#include <array>
+#include <optional>
 #include <cstdint>
 #include <vector>
 
+#include "kinematics.h"
 #include "machine.h"
 #include "printhead.h"
 #include "surface_trees.h"
@@ -22,21 +26,50 @@ namespace isolayer::path {
 
 using machine::HeadHit;
 
+// What the head's check at one axis found: which of the table's rotary solutions keep it clear
+// (bit 0 the positive tilt's, bit 1 the negative's; Stroke::clear_branches) and, where none
+// does, what the first one's deciding piece met.
+struct BranchClearance {
+  std::uint8_t clear = 0;
+  HeadHit hit = HeadHit::none;
+};
+
 // The printed surfaces one layer patch's head must clear (those printed before it) and the plate.
+//
+// Where the branch post will take is not known yet (it chooses one per stroke, kinematics.h), an
+// axis is clear when the head is clear in the orientation of either of the table's two
+// solutions for it; both are checked, since post needs to know which. The swept head (every
+// turn about the axis) is checked first: where it is clear, so are both (the common case, one
+// check). Within machine.singular_deg of vertical, and without a table (kinematics none),
+// only the swept head is checked: the held rotary angle (or nothing) decides the turn there.
 class HeadClearance {
  public:
   // @param before  the hierarchies of the surfaces printed before the patch (not owned: they
   //                must outlive this object), in any order
   // @param checker the machine's head check (not owned)
   // @param plate   the build plate (part frame, its top at z = 0)
+  // @param table   the machine's table (not owned; nullptr: none, the swept head only)
   HeadClearance(std::vector<const part::TriangleHierarchy*> before, const machine::HeadChecker& checker,
-                const machine::BuildPlate& plate);
+                const machine::BuildPlate& plate, const machine::MachineOptions* table = nullptr);
 
   // Whether the head at `tip` (mm, part frame) with unit `axis` (from the tip up the nozzle)
-  // stays clear, and where not, what the deciding piece met.
+  // stays clear in some solution's orientation, and where not, what the deciding piece met.
   // @note one object is not to be shared between threads (check() keeps scratch space and a
   // query count); plan_patch makes one per layer patch.
-  HeadHit check(const Eigen::Vector3d& tip, const Eigen::Vector3d& axis) const;
+  // The solutions are tried one after the other (not the swept head first: where this is
+  // asked, for the axes tried instead of a colliding one, the swept head mostly hits).
+  // With `branch` positive or negative: in that solution's orientation only (the swept head
+  // near vertical or without a table); nearest: either, as above.
+  HeadHit check(const Eigen::Vector3d& tip, const Eigen::Vector3d& axis, machine::Branch branch = machine::Branch::nearest) const;
+
+  // The solution of each point of a stroke with these axes, as the table goes along it by
+  // continuity from the start (machine::table_motion), for the start whose solutions agree with
+  // `clear` (Stroke::clear_branches) at the most points: a stroke cannot change solution on the
+  // way, so the axes chosen for clearance must be clear in these. Empty without a table.
+  std::vector<machine::Branch> stroke_solutions(const std::vector<Eigen::Vector3d>& axes, const std::vector<std::uint8_t>& clear) const;
+
+  // Which solutions keep the head clear at this pose (see above).
+  BranchClearance branches(const Eigen::Vector3d& tip, const Eigen::Vector3d& axis) const;
 
   // Bounded triangle and plate queries check() has made so far (the cost figure of the report).
   std::size_t queries() const { return queries_; }
@@ -44,8 +77,13 @@ class HeadClearance {
  private:
   class Near;
   std::vector<const part::TriangleHierarchy*> before_;
+  HeadHit check_pose(const machine::HeadPose& pose) const;
+  // The x axes of the two solutions' orientations (positive, negative); none without a table,
+  // near vertical or beyond the tilt limits.
+  std::array<std::optional<Eigen::Vector3d>, 2> solution_axes(const Eigen::Vector3d& axis) const;
   const machine::HeadChecker* checker_;
   machine::BuildPlate plate_;
+  const machine::MachineOptions* table_;
   mutable std::size_t queries_ = 0;
   mutable std::vector<const part::TriangleHierarchy*> near_;  // scratch: surfaces within reach of one pose
 };

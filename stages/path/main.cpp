@@ -11,6 +11,7 @@
 
 #include "error.h"
 #include "log.h"
+#include "kinematics.h"
 #include "machine.h"
 #include "parallel_each.h"
 #include "path.h"
@@ -164,6 +165,9 @@ void run(const StageContext& ctx) {
   // its own level too, since post chooses their order (nearest first).
   const bool clearance = ctx.params.boolean("head_clearance");
   const machine::HeadChecker head(m.head, m.check);
+  // The table whose rotary solutions turn the head (none: the swept head is checked).
+  const std::optional<machine::MachineOptions> table =
+      m.table.kinematics == "none" ? std::nullopt : std::optional(machine::table_options(m.table));
   std::vector<std::optional<part::TriangleHierarchy>> printed(n);
   if (clearance)
     parallel_each(
@@ -184,7 +188,7 @@ void run(const StageContext& ctx) {
           std::vector<const part::TriangleHierarchy*> before;
           for (std::size_t m = 0; m < n && layers.order[by_order[m]] <= layers.order[i]; ++m)
             if (m != k && printed[m]) before.push_back(&*printed[m]);
-          head_clearance.emplace(std::move(before), head, m.plate);
+          head_clearance.emplace(std::move(before), head, m.plate, table ? &*table : nullptr);
         }
         path::LayerPatchView view{layers.order[i], layers.delta[i], static_cast<int>(i), &layers.meshes[i],
                                   &layers.on_boundary[i], &layers.support[i], layers.order[i] == first_order,

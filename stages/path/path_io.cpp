@@ -16,7 +16,7 @@ Eigen::Vector3d row3(const h5::RowMatrix<double>& m, std::int64_t i) { return m.
 void write_path(const std::filesystem::path& file, const Toolpath& tp, const std::string& report,
                 const h5::Provenance& prov) {
   std::vector<std::int64_t> order, patch, pass, pass_count, stroke_offsets{0}, point_offsets{0}, linked, segments,
-      point_pass;
+      point_pass, clear_branches;
   std::vector<double> delta, positions, axes, thickness, extrusion;
   for (std::size_t k = 0; k < tp.passes.size(); ++k) {
     const Pass& p = tp.passes[k];
@@ -34,6 +34,7 @@ void write_path(const std::filesystem::path& file, const Toolpath& tp, const std
         thickness.push_back(s.thickness[i]);
         extrusion.push_back(s.extrusion[i]);
         linked.push_back(s.linked[i]);
+        clear_branches.push_back(s.clear_branches.empty() ? -1 : s.clear_branches[i]);
         point_pass.push_back(static_cast<std::int64_t>(k));
       }
       point_offsets.push_back(static_cast<std::int64_t>(thickness.size()));
@@ -54,6 +55,8 @@ void write_path(const std::filesystem::path& file, const Toolpath& tp, const std
   w.write("points/thickness", thickness, "thickness printed at the point (its pass's share)", "mm");
   w.write("points/extrusion", extrusion, "filament ΔE of the segment ending at the point (Eq. 12; 0 at a stroke's first point)", "mm");
   w.write("points/linked", linked, "1 where the segment ending at the point is a printed ring-to-ring transition");
+  w.write("points/clear_branches", clear_branches,
+          "table solutions whose head is clear at the point: bit 0 positive tilt, bit 1 negative (3: the swept head); -1 not checked");
   w.write("view/point_pass", point_pass, "index of each point's pass (for viewers)");
   w.write("view/segments", std::span<const std::int64_t>(segments), {segments.size() / 2, 2},
           "print segments as point index pairs (for viewers)");
@@ -78,11 +81,13 @@ Toolpath read_toolpath(const std::filesystem::path& file) {
   const auto thickness = r.read_doubles("points/thickness").data;
   const auto extrusion = r.read_doubles("points/extrusion").data;
   const auto linked = r.read_ints("points/linked").data;
+  const auto clear_branches = r.read_ints("points/clear_branches").data;
   const std::uint64_t points = thickness.size();
   for (const auto& [name, rows] : {std::pair{"points/position", std::uint64_t(positions.rows())},
                                    {"points/axis", std::uint64_t(axes.rows())},
                                    {"points/extrusion", std::uint64_t(extrusion.size())},
-                                   {"points/linked", std::uint64_t(linked.size())}})
+                                   {"points/linked", std::uint64_t(linked.size())},
+                                   {"points/clear_branches", std::uint64_t(clear_branches.size())}})
     r.check_rows(name, rows, points, "points/thickness");
   // Two levels of CSR: passes -> strokes -> points.
   const auto point_offsets = r.read_offsets("strokes/point_offsets", points);
@@ -103,7 +108,13 @@ Toolpath read_toolpath(const std::filesystem::path& file) {
         st.thickness.push_back(thickness[std::size_t(i)]);
         st.extrusion.push_back(extrusion[std::size_t(i)]);
         st.linked.push_back(linked[std::size_t(i)] != 0);
+        const auto c = clear_branches[std::size_t(i)];
+        if (c < -1 || c > 3)
+          throw InputError(file.string() + ": points/clear_branches holds " + std::to_string(c) + " (-1 to 3)");
+        if (c >= 0) st.clear_branches.push_back(static_cast<std::uint8_t>(c));
       }
+      if (!st.clear_branches.empty() && st.clear_branches.size() != st.size())
+        throw InputError(file.string() + ": points/clear_branches is -1 for part of a stroke only");
       p.strokes.push_back(std::move(st));
     }
     tp.passes.push_back(std::move(p));

@@ -4,6 +4,7 @@
 // thickness and material feed (Eq. 12). Between two strokes of a pass, and between passes,
 // the nozzle travels (the post stage adds retraction and lift).
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 namespace isolayer::path {
@@ -14,6 +15,11 @@ struct Stroke {
   std::vector<double> thickness;           // τ at the point (this pass's share), mm
   std::vector<double> extrusion;           // ΔE of the segment ending at the point (Eq. 12), mm of filament; 0 at the first
   std::vector<bool> linked;  // the segment ending at the point is a ring-to-ring transition (printed)
+  // Per point, the table's rotary solutions (machine::Branch) whose head orientation is clear of
+  // what was printed before (head_clearance.h): bit 0 the positive tilt's, bit 1 the negative's;
+  // 3 where the swept head is clear. Post starts each stroke on a solution clear along it. Empty:
+  // not checked (path.head_clearance = false).
+  std::vector<std::uint8_t> clear_branches;
   std::size_t size() const { return positions.size(); }
 };
 

@@ -60,14 +60,14 @@ class Emitter {
     state_.e = m.e;
   }
 
-  // A travel or print move to m's pose.
-  void move(const Move& m, std::size_t number) {
+  // A travel or print move to m's pose, on `branch`.
+  void move(const Move& m, std::size_t number, Branch branch) {
     ++index_;
     number_ = number;
     State to;
     to.pose = {m.tip, m.axis.normalized()};
     to.e = m.e;
-    to.joints = solve(to.pose, started_ ? std::optional<JointPose>(state_.joints) : std::nullopt);
+    to.joints = solve(to.pose, started_ ? std::optional<JointPose>(state_.joints) : std::nullopt, branch);
     if (!started_) {
       // From wherever the start sequence left the machine: a rapid positioning move.
       line("N" + std::to_string(number_) + " G0 " + joint_words(to.joints));
@@ -80,8 +80,8 @@ class Emitter {
   }
 
  private:
-  JointPose solve(const ToolPose& pose, const std::optional<JointPose>& previous) {
-    const InverseResult r = inverse_kinematics(pose, previous, o_.machine);
+  JointPose solve(const ToolPose& pose, const std::optional<JointPose>& previous, Branch branch) {
+    const InverseResult r = inverse_kinematics(pose, previous, o_.machine, branch);
     if (!r.joints)
       throw InputError(o_.source + ": layer " + std::to_string(layer_.order) + " (patch " + std::to_string(layer_.patch) +
                        ", pass " + std::to_string(layer_.pass) + "/" + std::to_string(layer_.pass_count) + "), move " +
@@ -165,7 +165,8 @@ std::string vector_text(const Eigen::Vector3d& v) { return fixed(v.x(), 3) + " "
 
 }  // namespace
 
-MachineCode write_machine_gcode(const std::vector<Move>& moves, const MachineCodeOptions& o, const GStarSetup& setup) {
+MachineCode write_machine_gcode(const std::vector<Move>& moves, const MachineCodeOptions& o, const GStarSetup& setup,
+                                const std::vector<Branch>& branches) {
   MachineCode out;
   Emitter emit(o, out);
   const auto& m = o.machine;
@@ -179,13 +180,17 @@ MachineCode write_machine_gcode(const std::vector<Move>& moves, const MachineCod
   emit.line("M82");
   out.text += start_sequence(setup);
   bool fan_on = false;
+  std::size_t pose = 0;
   for (std::size_t i = 0; i < moves.size(); ++i) {
     const Move& mv = moves[i];
     switch (mv.kind) {
       case Move::Kind::Layer: emit.layer(mv.layer); break;
       case Move::Kind::Retract: emit.retract(mv); break;
       case Move::Kind::Travel:
-      case Move::Kind::Print: emit.move(mv, move_number(mv, i)); break;
+      case Move::Kind::Print:
+        emit.move(mv, move_number(mv, i), pose < branches.size() ? branches[pose] : Branch::nearest);
+        ++pose;
+        break;
     }
     if (const auto fan = fan_start(mv, fan_on, setup)) emit.line(*fan);
   }
@@ -222,17 +227,9 @@ bool read_joints(std::string_view line, const std::string& letters, JointPose& j
   return any;
 }
 
-}  // namespace
-
-ReplayReport replay_machine_gcode(std::string_view text, const std::vector<Move>& gstar, const MachineOptions& machine) {
-  std::map<std::size_t, ToolPose> targets;
-  for (std::size_t i = 0; i < gstar.size(); ++i)
-    if (gstar[i].kind == Move::Kind::Travel || gstar[i].kind == Move::Kind::Print)
-      targets[move_number(gstar[i], i)] = {gstar[i].tip, gstar[i].axis.normalized()};
-  ReplayReport r;
-  JointPose joints;
-  std::optional<ToolPose> last;    // the previous G*-code pose reached
-  std::vector<Eigen::Vector3d> between;  // tips of the lines a subdivision added since
+// Calls f(line number, N word if any, the line without it) for each G0 / G1 line of a machine file.
+template <class F>
+void each_motion_line(std::string_view text, F f) {
   std::size_t number = 0;
   for (std::string_view line; next_line(text, line);) {
     ++number;
@@ -245,16 +242,41 @@ ReplayReport replay_machine_gcode(std::string_view text, const std::vector<Move>
       line.remove_prefix(static_cast<std::size_t>(end - line.data()));
       if (line.starts_with(" ")) line.remove_prefix(1);
     }
-    if (!line.starts_with("G0 ") && !line.starts_with("G1 ")) continue;
+    if (line.starts_with("G0 ") || line.starts_with("G1 ")) f(number, n, line);
+  }
+}
+
+}  // namespace
+
+std::map<std::size_t, JointPose> machine_joints(std::string_view text, const MachineOptions& machine) {
+  std::map<std::size_t, JointPose> out;
+  JointPose joints;
+  each_motion_line(text, [&](std::size_t, std::optional<std::size_t> n, std::string_view line) {
+    read_joints(line, machine.letters, joints);
+    if (n) out[*n] = joints;
+  });
+  return out;
+}
+
+ReplayReport replay_machine_gcode(std::string_view text, const std::vector<Move>& gstar, const MachineOptions& machine) {
+  std::map<std::size_t, ToolPose> targets;
+  for (std::size_t i = 0; i < gstar.size(); ++i)
+    if (gstar[i].kind == Move::Kind::Travel || gstar[i].kind == Move::Kind::Print)
+      targets[move_number(gstar[i], i)] = {gstar[i].tip, gstar[i].axis.normalized()};
+  ReplayReport r;
+  JointPose joints;
+  std::optional<ToolPose> last;    // the previous G*-code pose reached
+  std::vector<Eigen::Vector3d> between;  // tips of the lines a subdivision added since
+  each_motion_line(text, [&](std::size_t number, std::optional<std::size_t> n, std::string_view line) {
     const JointPose before = joints;
-    if (!read_joints(line, machine.letters, joints)) continue;  // extrusion only
+    if (!read_joints(line, machine.letters, joints)) return;  // extrusion only
     const ToolPose p = forward_kinematics(joints, machine);
     // Where the tip goes while the controller moves the joints linearly to this line's values.
     if (last)
       for (double s : {0.25, 0.5, 0.75}) between.push_back(forward_kinematics(lerp(before, joints, s), machine).tip);
     if (!n) {
       between.push_back(p.tip);
-      continue;
+      return;
     }
     const auto it = targets.find(*n);
     if (it == targets.end())
@@ -271,7 +293,7 @@ ReplayReport replay_machine_gcode(std::string_view text, const std::vector<Move>
     r.max_position_error = std::max(r.max_position_error, (p.tip - t.tip).norm());
     ++r.matched;
     last = t;
-  }
+  });
   if (r.matched != targets.size())
     throw std::runtime_error("machine file has " + std::to_string(r.matched) + " of the G*-code's " +
                              std::to_string(targets.size()) + " poses");

@@ -6,6 +6,7 @@
 // (the lines a subdivision adds carry none), so the two files can be read side by side. And
 // the check that goes the other way: a forward-kinematics replay of a machine file against
 // the G*-code.
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -14,6 +15,18 @@
 #include "kinematics.h"
 
 namespace isolayer::post {
+
+// The table's kinematics live with the machine (common/machine/kinematics.h), shared with the
+// path stage and the verifier.
+using machine::Branch;
+using machine::forward_kinematics;
+using machine::InverseResult;
+using machine::inverse_kinematics;
+using machine::JointPose;
+using machine::MachineOptions;
+using machine::machine_tip;
+using machine::TableKind;
+using machine::ToolPose;
 
 struct MachineCodeOptions {
   MachineOptions machine;
@@ -36,8 +49,11 @@ struct MachineCode {
 };
 
 // Throws InputError naming the layer, the move and the axis when a pose is out of the limits.
+// @param branches per pose (the travel and print moves, in order) the rotary solution to take
+//        (machine::inverse_kinematics: the travels' planner picks one per stroke for the head's
+//        clearance, MovePlan::branches); empty: every pose the nearest
 MachineCode write_machine_gcode(const std::vector<Move>& moves, const MachineCodeOptions& options,
-                                const GStarSetup& setup);
+                                const GStarSetup& setup, const std::vector<Branch>& branches = {});
 
 struct ReplayReport {
   std::size_t matched = 0;            // G*-code poses found in the machine file
@@ -46,6 +62,11 @@ struct ReplayReport {
   double max_axis_error_singular = 0; // rad, inside it (bounded by the singular angle)
   double max_deviation = 0;           // mm: the tip off its G*-code segment, at and between the lines
 };
+
+// The joint values the machine file gives each G*-code pose, by the N word of its line (the
+// G*-code line number): what the machine runs, for the verifier's head check.
+// @throw std::runtime_error for a bad N word or number
+std::map<std::size_t, JointPose> machine_joints(std::string_view machine_text, const MachineOptions& machine);
 
 // Replays `machine_text` through forward kinematics against the G*-code's poses (matched by
 // the N words). Throws std::runtime_error when a G*-code pose has no machine line or an N

@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
+#include "error.h"
+#include "h5file.h"
 #include "log.h"
 #include "path_io.h"
 #include "post_io.h"
@@ -54,7 +58,21 @@ void run(const StageContext& ctx) {
            " over the top, " + std::to_string(files.travel.searched) + " searched)" +
            (files.machine ? ", " + std::to_string(files.machine->lines) + " machine lines" : ""));
   warn_unresolved(files.travel);
-  post::write_post(ctx.output, files, o.kinematics, ctx.process.number("filament_diameter_mm"), ctx.provenance());
+  // The path's unresolved points (its report's collision key), to which the travels add.
+  post::CollisionTotals collision{0, m.accept_collisions};
+  if (const auto text = h5::Reader(ctx.inputs.at(0)).string_attribute("", "report")) {
+    const nlohmann::json path_report = nlohmann::json::parse(*text);
+    if (path_report.contains("collision"))
+      collision.path_unresolved = path_report["collision"].value("unresolved", std::size_t{0});
+  }
+  post::write_post(ctx.output, files, o.kinematics, ctx.process.number("filament_diameter_mm"), collision, ctx.provenance());
+  if (files.travel.unresolved == 0) return;
+  if (m.accept_collisions) {
+    log_line("warning: travels without a clear route are kept (machine.accept_collisions = true)");
+    return;
+  }
+  throw PlanRejected(ctx.output.string() + ": " + std::to_string(files.travel.unresolved) +
+                     " travels found no route keeping the head clear (machine.accept_collisions=true keeps the plan anyway)");
 }
 
 }  // namespace

@@ -28,6 +28,8 @@ nlohmann::json travel_json(const TravelStats& t) {
           {"over_the_top", t.over_the_top},
           {"searched", t.searched},
           {"head_poses", t.head_poses},
+          {"branch_changes", t.branch_changes},
+          {"branch_conflict_points", t.branch_conflicts},
           {"search_expanded_nodes", t.search_expanded},
           {"unresolved", t.unresolved},
           {"unresolved_travels", unresolved},
@@ -72,7 +74,7 @@ nlohmann::json report(const PrinterFiles& f, const std::string& kinematics, doub
 std::string machine_file_name(const std::string& kinematics) { return "print." + kinematics + ".gcode"; }
 
 void write_post(const std::filesystem::path& output, const PrinterFiles& f, const std::string& kinematics,
-                double filament_diameter, const h5::Provenance& provenance) {
+                double filament_diameter, const CollisionTotals& collision, const h5::Provenance& provenance) {
   const auto dir = output.parent_path();
   nlohmann::json side = nlohmann::json::object();
   const auto side_file = [&](const std::string& name, const std::string& text) {
@@ -104,7 +106,12 @@ void write_post(const std::filesystem::path& output, const PrinterFiles& f, cons
   w.write("passes/gcode_line", line, "line of the pass's ;LAYER: line in print.gcode (1-based)");
   w.write("passes/e_start", e, "accumulated filament E where the pass starts", "mm");
   w.write("passes/time_start", t, "estimated time from the first move to the pass's start", "s");
-  w.attribute("", "report", report(f, kinematics, filament_diameter).dump());
+  nlohmann::json j = report(f, kinematics, filament_diameter);
+  const std::size_t unresolved = collision.path_unresolved + f.travel.unresolved;
+  j["collision"] = {{"travels_unresolved", f.travel.unresolved},
+                    {"unresolved", unresolved},
+                    {"accepted", collision.accept && unresolved > 0}};
+  w.attribute("", "report", j.dump());
   w.attribute("", h5::kAttrSideFiles, side.dump());
   w.commit(provenance);
 }

@@ -18,7 +18,15 @@ inline constexpr const char* kViewerFile = "print.html";  // the self-contained 
 // The machine file's name: print.<kinematics>.gcode.
 std::string machine_file_name(const std::string& kinematics);
 
+// The report's `collision` key (DESIGN.md) gains the travels no clear route was found for:
+// `unresolved` becomes the path's unresolved points plus these travels, `accepted` whether
+// machine.accept_collisions keeps a plan that has any.
+struct CollisionTotals {
+  std::size_t path_unresolved = 0;  // path.h5's collision.unresolved
+  bool accept = false;              // machine.accept_collisions
+};
+
 void write_post(const std::filesystem::path& output, const PrinterFiles& files, const std::string& kinematics,
-                double filament_diameter_mm, const h5::Provenance& provenance);
+                double filament_diameter_mm, const CollisionTotals& collision, const h5::Provenance& provenance);
 
 }  // namespace isolayer::post

@@ -6,27 +6,6 @@
 #include "error.h"
 
 namespace isolayer::post {
-namespace {
-
-constexpr double kDeg = std::numbers::pi / 180;
-
-// The table post writes the machine file for, from the machine's one description.
-MachineOptions machine_from(const machine::TableAxes& t) {
-  MachineOptions m;
-  m.kind = t.kinematics == "ac" ? TableKind::AC : TableKind::BC;
-  m.letters = "XYZ" + t.tilt_letter + t.rotary_letter;
-  m.tilt_center = t.tilt_center;
-  m.rotary_center = t.rotary_center;
-  m.tilt_min = t.tilt_min_deg * kDeg, m.tilt_max = t.tilt_max_deg * kDeg;
-  m.rotary_min = t.rotary_min_deg * kDeg, m.rotary_max = t.rotary_max_deg * kDeg;
-  m.linear_min = t.linear_min, m.linear_max = t.linear_max;
-  m.tilt_direction = t.tilt_direction;
-  m.rotary_direction = t.rotary_direction;
-  m.singular_angle = t.singular_deg * kDeg;
-  return m;
-}
-
-}  // namespace
 
 std::vector<ParamSpec> param_specs() {
   return {
@@ -87,7 +66,8 @@ PostOptions options_from(const Params& p, const machine::Machine& machine) {
   o.replay = p.boolean("replay_check");
   if (o.kinematics != "none") {
     MachineCodeOptions m;
-    m.machine = machine_from(machine.table);
+    m.machine = machine::table_options(machine.table);
+    t.table = m.machine;  // the travels' head turns as the table does
     m.tolerance = p.number("tolerance_mm");
     m.inverse_time = p.boolean("inverse_time");
     m.travel_feed = o.travel_feed;

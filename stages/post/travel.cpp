@@ -167,7 +167,7 @@ class Planner {
     top_ = 0;
   }
 
-  void push(Move::Kind kind, const Vec3& tip, const Vec3& axis, double feed = 0) {
+  void push(Move::Kind kind, const Vec3& tip, const Vec3& axis, double feed = 0, machine::Branch branch = machine::Branch::nearest) {
     Move m;
     m.kind = kind;
     m.tip = tip;
@@ -175,6 +175,53 @@ class Planner {
     m.e = e_;
     m.feed = feed;
     plan_.moves.push_back(m);
+    if (kind != Move::Kind::Travel && kind != Move::Kind::Print) return;
+    plan_.branches.push_back(branch);
+    // The machine's joints as write_machine_gcode will solve them, pose after pose.
+    if (o_.table && !table_lost_) {
+      const machine::InverseResult r = machine::inverse_kinematics({tip, axis.normalized()}, joints_, *o_.table, branch);
+      if (r.joints) joints_ = r.joints;
+      else table_lost_ = true;  // out of the machine's reach: write_machine_gcode refuses the plan, naming the pose
+    }
+  }
+
+  // The rotary solution of a route's waypoint: `branch` where the axis has become the next
+  // stroke's, the nearest on the way there (the table's half turn, if any, is a travel's).
+  static machine::Branch waypoint_branch(const Vec3& axis, const Vec3& to_axis, machine::Branch branch) {
+    return axis == to_axis ? branch : machine::Branch::nearest;
+  }
+
+  // The solution a stroke starts on: of the two at its first point, the one along which
+  // path.h5 found the head clear at the most points (the nearest first, so that a tie keeps the
+  // table's shortest motion); near vertical, the held rotary angle or half a turn from it
+  // (inverse_kinematics), which decides the solution the stroke goes on with. Nearest where no
+  // table is known or the path stage did not check.
+  machine::Branch stroke_branch(const path::Stroke& s) {
+    if (!o_.table || table_lost_ || s.clear_branches.empty()) return machine::Branch::nearest;
+    std::vector<machine::ToolPose> poses;
+    for (std::size_t i = 0; i < s.size(); ++i) poses.push_back({s.positions[i], s.axes[i].normalized()});
+    const machine::InverseResult first = machine::inverse_kinematics(poses.front(), joints_, *o_.table);
+    if (!first.joints) return machine::Branch::nearest;
+    const machine::Branch natural = machine::branch_of(*first.joints, *o_.table);
+    const machine::Branch other = natural == machine::Branch::positive ? machine::Branch::negative : machine::Branch::positive;
+    machine::Branch best = natural;
+    std::size_t best_bad = std::numeric_limits<std::size_t>::max();
+    for (const machine::Branch b : {natural, other}) {
+      std::vector<machine::Branch> branches(poses.size(), machine::Branch::nearest);
+      branches.front() = b;
+      const machine::TableMotion t = machine::table_motion(poses, joints_, *o_.table, branches);
+      if (t.failed) continue;
+      std::size_t bad = 0;
+      for (std::size_t i = 0; i < poses.size(); ++i) {
+        const int bit = machine::branch_of(t.joints[i], *o_.table) == machine::Branch::positive ? 1 : 2;
+        bad += (s.clear_branches[i] & bit) == 0;
+      }
+      if (bad < best_bad) best = b, best_bad = bad;
+      if (bad == 0) break;
+    }
+    if (best != natural) ++plan_.stats.branch_changes;
+    if (best_bad != std::numeric_limits<std::size_t>::max()) plan_.stats.branch_conflicts += best_bad;
+    return best;
   }
 
   void set_retracted(bool r) {
@@ -211,7 +258,7 @@ class Planner {
       for (const auto& s : pass->strokes) {
         if (s.size() < 2) continue;
         set_retracted(true);
-        travel_to(s.positions.front(), s.axes.front().normalized());
+        travel_to(s.positions.front(), s.axes.front().normalized(), stroke_branch(s));
         set_retracted(false);
         if (!joined) add_pass_surface(g, *pass), joined = true;
         print_stroke(s);
@@ -256,13 +303,35 @@ class Planner {
     const Planner& p_;
   };
 
-  // Every leg keeps the tip `clearance` from printed material, and the whole head (swept
-  // between the waypoints, printhead.h) clear of it and of the plate.
-  bool clear_route(const Route& route) {
+  // Every leg keeps the tip `clearance` from printed material, and the whole head clear of it
+  // and of the plate: oriented as the table's rotary solution turns it (from the joints after
+  // the last pose, the waypoints with waypoint_branch), the legs sampled as the controller
+  // moves its joints (table_between, table_turn's bound); the swept head without a table.
+  bool clear_route(const Route& route, machine::Branch branch) {
     for (std::size_t i = 1; i < route.size(); ++i)
       if (!space_.clear(route[i - 1].tip, route[i].tip)) return false;
     if (!o_.head) return true;
     const PrintedObstacles obstacles(*this);
+    if (o_.table && !table_lost_) {
+      std::vector<machine::ToolPose> poses;
+      std::vector<machine::Branch> branches;
+      for (const Waypoint& w : route) {
+        poses.push_back({w.tip, w.axis});
+        branches.push_back(waypoint_branch(w.axis, route.back().axis, branch));
+      }
+      const machine::TableMotion t = machine::table_motion(poses, joints_, *o_.table, branches);
+      if (t.failed) return false;  // beyond the machine's reach
+      for (std::size_t i = 1; i < route.size(); ++i) {
+        const machine::JointPose &ja = t.joints[i - 1], &jb = t.joints[i];
+        const int steps = o_.head->sweep_steps(t.poses[i - 1], t.poses[i], o_.sweep_tolerance, machine::table_turn(ja, jb));
+        for (int k = i == 1 ? 0 : 1; k <= steps; ++k) {
+          ++plan_.stats.head_poses;
+          const machine::HeadPose pose = machine::table_between(route[i - 1].tip, route[i].tip, ja, jb, double(k) / steps, *o_.table);
+          if (o_.head->check(pose, obstacles) != machine::HeadHit::none) return false;
+        }
+      }
+      return true;
+    }
     for (std::size_t i = 1; i < route.size(); ++i) {
       const machine::HeadPose a{route[i - 1].tip, route[i - 1].axis}, b{route[i].tip, route[i].axis};
       const int steps = o_.head->sweep_steps(a, b, o_.sweep_tolerance);
@@ -281,16 +350,16 @@ class Planner {
   // there (a searched route's short escape from a stroke end likewise, see escapes). Beyond
   // lift_mm a lift is checked like the rest. First the cheap routes that serve almost every
   // travel and keep the G*-code simple, then the search through free space.
-  Route transit(const Here& a, const Here& b) {
-    if (auto route = lifted_straight(a, b)) return *route;
+  Route transit(const Here& a, const Here& b, machine::Branch branch) {
+    if (auto route = lifted_straight(a, b, branch)) return *route;
     const Route top = over_the_top(a, b);
     const double top_lift = top[1].tip.z() - std::min(a.tip.z(), b.tip.z());
-    if (clear_route(top)) {
+    if (clear_route(top, branch)) {
       ++plan_.stats.over_the_top;
       plan_.stats.max_lift_mm = std::max(plan_.stats.max_lift_mm, top_lift);
       return top;
     }
-    if (auto route = searched(a, b); route && clear_route(*route)) {  // the search keeps the tip clear
+    if (auto route = searched(a, b); route && clear_route(*route, branch)) {  // the search keeps the tip clear
       ++plan_.stats.searched;
       return *route;
     }
@@ -302,12 +371,12 @@ class Planner {
   }
 
   // Lifts h = lift_mm, 2 lift_mm, ... up to max_lift_mm along both axes and straight across.
-  std::optional<Route> lifted_straight(const Here& a, const Here& b) {
+  std::optional<Route> lifted_straight(const Here& a, const Here& b, machine::Branch branch) {
     const double l = o_.lift_mm;
     for (double h = l; h <= o_.max_lift_mm * (1 + 1e-9); h *= 2) {
       const Route route = {{a.tip + h * a.axis, a.axis}, {b.tip + h * b.axis, b.axis}};
       const Route checked = h > l ? Route{{a.tip + l * a.axis, a.axis}, route[0], route[1], {b.tip + l * b.axis, b.axis}} : route;
-      if (!clear_route(checked)) continue;
+      if (!clear_route(checked, branch)) continue;
       if (h > l) ++plan_.stats.lifted_higher;
       plan_.stats.max_lift_mm = std::max(plan_.stats.max_lift_mm, h);
       return route;
@@ -379,16 +448,16 @@ class Planner {
     return route;
   }
 
-  void travel_to(const Vec3& tip, const Vec3& axis) {
+  void travel_to(const Vec3& tip, const Vec3& axis, machine::Branch branch) {
     const Here to{tip, axis};
-    const Route route = here_ ? transit(*here_, to) : Route{{tip + o_.lift_mm * axis, axis}};
+    const Route route = here_ ? transit(*here_, to, branch) : Route{{tip + o_.lift_mm * axis, axis}};
     Vec3 at = here_ ? here_->tip : route.front().tip;
     for (const auto& w : route) {
-      push(Move::Kind::Travel, w.tip, w.axis);
+      push(Move::Kind::Travel, w.tip, w.axis, 0, waypoint_branch(w.axis, axis, branch));
       plan_.stats.travel_length_mm += (w.tip - at).norm();
       at = w.tip;
     }
-    push(Move::Kind::Travel, tip, axis);
+    push(Move::Kind::Travel, tip, axis, 0, branch);
     plan_.stats.travel_length_mm += (tip - at).norm();
     here_ = to;
     ++plan_.stats.travels;
@@ -402,6 +471,8 @@ class Planner {
   LayerMark layer_;                  // of the pass being printed
   MovePlan plan_;
   std::optional<Here> here_;
+  std::optional<machine::JointPose> joints_;  // the machine's after the last pose pushed
+  bool table_lost_ = false;                   // a pose beyond the machine's reach (post fails on it)
   double e_ = 0;
   bool retracted_ = false;
   double top_ = 0;

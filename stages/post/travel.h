@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include "kinematics.h"
 #include "machine.h"
 #include "printhead.h"
 
@@ -41,6 +42,11 @@ struct TravelOptions {
   std::optional<machine::HeadChecker> head;
   machine::BuildPlate plate;
   double sweep_tolerance = 0.25;  // mm
+  // The table the machine file is written for: the head is then checked in the orientation its
+  // rotary solution gives (kinematics.h, the same solution write_machine_gcode takes), along
+  // each leg as the controller moves its joints; each stroke starts on the solution whose head
+  // the path stage found clear along it (Stroke::clear_branches). None: the swept head.
+  std::optional<machine::MachineOptions> table;
 };
 
 // A travel for which no clear route was found: it goes over the top regardless.
@@ -58,6 +64,8 @@ struct TravelStats {
   std::size_t search_expanded = 0; // lattice nodes the searches expanded, in all
   std::size_t unresolved = 0;      // travels for which no clear route was found (reported, counted)
   std::size_t head_poses = 0;      // head poses checked along the routes tried
+  std::size_t branch_changes = 0;  // strokes started on the other rotary solution than the nearest, for clearance
+  std::size_t branch_conflicts = 0;  // points of strokes on which neither solution is clear throughout (path's verdicts)
   std::vector<UnresolvedTravel> unresolved_travels;
   double max_lift_mm = 0;
   double print_length_mm = 0, travel_length_mm = 0;
@@ -67,6 +75,9 @@ struct TravelStats {
 struct MovePlan {
   std::vector<Move> moves;
   TravelStats stats;
+  // Per pose (travel and print moves, in order), the rotary solution the machine file takes
+  // (write_machine_gcode's `branches`): nearest, or the one chosen at a stroke's start.
+  std::vector<machine::Branch> branches;
 };
 
 // `patch_meshes[p]` is layer patch p of slice.h5 (the surface its passes print); the base

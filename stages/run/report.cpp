@@ -101,12 +101,15 @@ std::vector<std::string> summary_lines(const nlohmann::json& r) {
 std::optional<std::string> plan_rejection(const nlohmann::json& r, const std::filesystem::path& dir) {
   const auto& v = at(r, "verify");
   if (!v.is_object() || v.value("verdict", std::string()) != "fail" || v.value("accepted", false)) {
-    // The path's points that no supported axis keeps the head clear of (path.h5's collision key).
+    // The path's points that no supported axis keeps the head clear of, and post's travels
+    // that found no clear route (the collision key of path.h5 and post.h5).
     const auto& c = at(r, "collision");
     if (!c.is_object() || c.value("unresolved", std::size_t{0}) == 0 || c.value("accepted", false)) return std::nullopt;
-    return (dir / "path.h5").string() + ": the head cannot be kept clear at " +
-           std::to_string(c.value("unresolved", std::size_t{0})) +
-           " points: do not print it (machine.accept_collisions=true keeps it anyway): path.clearance.unresolved_points in report.json";
+    const std::size_t travels = c.value("travels_unresolved", std::size_t{0});
+    return (dir / (travels ? "post.h5" : "path.h5")).string() + ": the head cannot be kept clear at " +
+           std::to_string(c.value("unresolved", std::size_t{0}) - travels) + " points and on " + std::to_string(travels) +
+           " travels: do not print it (machine.accept_collisions=true keeps it anyway): path.clearance.unresolved_points "
+           "and gcode.travel.unresolved_travels in report.json";
   }
   std::string why;
   bool unsupported = false;

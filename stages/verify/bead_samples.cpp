@@ -34,12 +34,13 @@ PlanSamples sample_plan(const std::vector<post::Move>& moves, const SamplingOpti
   Eigen::Vector3d tip = Eigen::Vector3d::Zero(), axis = Eigen::Vector3d::UnitZ();
   double e = 0;
   bool have_pose = false;
+  std::size_t pose_line = 0;  // the line of the move that reached (tip, axis)
   const auto block = [&] { return static_cast<std::int32_t>(out.blocks.size()) - 1; };
   const auto printed = [&] { return static_cast<std::int32_t>(out.beads.size()); };
   // Path length printed up to the end of each bead sample, for the bead being laid.
   std::vector<double> printed_to;
   const auto head_move = [&](const post::Move& m, bool print) {
-    HeadMove h{{tip, axis}, {m.tip, m.axis}, block(), printed(), print, m.line};
+    HeadMove h{{tip, axis}, {m.tip, m.axis}, block(), printed(), print, m.line, pose_line};
     if (print && block() >= 0) {
       // The samples ending within laying_mm behind the move's start are the bead being laid.
       const double start = printed_to.empty() ? 0 : printed_to.back();
@@ -63,7 +64,7 @@ PlanSamples sample_plan(const std::vector<post::Move>& moves, const SamplingOpti
         break;
       case post::Move::Kind::Travel: {
         if (have_pose) head_move(m, false);
-        tip = m.tip, axis = m.axis, have_pose = true;
+        tip = m.tip, axis = m.axis, have_pose = true, pose_line = m.line;
         break;
       }
       case post::Move::Kind::Print: {
@@ -103,7 +104,7 @@ PlanSamples sample_plan(const std::vector<post::Move>& moves, const SamplingOpti
         } else if (have_pose && (length > 0 || !m.axis.isApprox(axis))) {
           head_move(m, false);  // a G1 move that deposits nothing moves the head like a travel
         }
-        tip = m.tip, axis = m.axis, e = m.e, have_pose = true;
+        tip = m.tip, axis = m.axis, e = m.e, have_pose = true, pose_line = m.line;
         break;
       }
     }

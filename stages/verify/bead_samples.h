@@ -49,6 +49,7 @@ struct HeadMove {
   std::int32_t before = 0;   // the bead samples printed before it that it must clear: [0, before)
   bool print = false;        // a print move (else a travel leg or a move that deposits nothing)
   std::size_t line = 0;      // its G*-code line
+  std::size_t from_line = 0; // the G*-code line of the move that reached its start pose
 };
 
 struct PlanSamples {

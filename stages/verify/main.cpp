@@ -6,6 +6,7 @@
 #include "field_io.h"
 #include "gstar_code.h"
 #include "log.h"
+#include "machine_gcode.h"
 #include "post_io.h"
 #include "stage_cli.h"
 #include "text_file.h"
@@ -19,12 +20,25 @@ namespace {
 
 
 void run(const StageContext& ctx) {
-  const verify::VerifyOptions o =
-      verify::options_from(ctx.params, ctx.process, machine::machine_from(ctx.also.at(machine::kMachineSection)));
+  const machine::Machine m = machine::machine_from(ctx.also.at(machine::kMachineSection));
+  const verify::VerifyOptions o = verify::options_from(ctx.params, ctx.process, m);
   const std::filesystem::path gcode = ctx.inputs.at(0).parent_path() / post::kGStarFile;
   const std::vector<post::Move> moves = post::parse_gstar(read_text_file(gcode), gcode.string());
   const field::FieldResult field = field::read_field(ctx.inputs.at(1));
-  const verify::VerifyResult r = verify::verify_plan(moves, field.mesh, o);
+  // What the machine runs: its file's joints, which orient the head (verify.h).
+  std::optional<verify::MachineRun> run;
+  if (m.table.kinematics != "none") {
+    const std::filesystem::path file = ctx.inputs.at(0).parent_path() / post::machine_file_name(m.table.kinematics);
+    run.emplace();
+    run->table = machine::table_options(m.table);
+    run->file = file.string();
+    try {
+      run->joints = post::machine_joints(read_text_file(file), run->table);
+    } catch (const std::runtime_error& e) {
+      throw InputError(file.string() + ": " + e.what());
+    }
+  }
+  const verify::VerifyResult r = verify::verify_plan(moves, field.mesh, o, run ? &*run : nullptr);
   const bool accept = ctx.params.boolean("accept");
   verify::write_verify(ctx.output, r, verify::report(r, accept, post::kGStarFile), ctx.provenance());
   if (r.passed()) {

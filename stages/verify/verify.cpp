@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "bead_support.h"
+#include "error.h"
 #include "solid_columns.h"
 #include "surface_trees.h"
 #include "voxel_grid.h"
@@ -260,7 +261,8 @@ class PlateObstacle final : public machine::Obstacles {
 };
 }  // namespace
 
-VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMesh& part, const VerifyOptions& o) {
+VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMesh& part, const VerifyOptions& o,
+                         const MachineRun* machine) {
   VerifyResult r;
   const PlanSamples plan = sample_plan(moves, o.sampling);
   r.blocks = plan.blocks;
@@ -340,12 +342,27 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
   std::vector<unsigned char> hit(plan.moves.size(), 0);  // 1 material, 2 plate
   std::vector<Eigen::Vector3d> hit_at(plan.moves.size(), Eigen::Vector3d::Zero());
   std::vector<std::size_t> poses(plan.moves.size(), 0);
+  // The joints at both ends of every move, from the machine file.
+  std::vector<std::pair<machine::JointPose, machine::JointPose>> joints;
+  if (machine) {
+    const auto at = [&](std::size_t line) {
+      const auto it = machine->joints.find(line);
+      if (it == machine->joints.end())
+        throw InputError(machine->file + " has no line N" + std::to_string(line) +
+                         " for the pose of print.gcode's line " + std::to_string(line) + ": the two files do not belong together");
+      return it->second;
+    };
+    for (const HeadMove& move : plan.moves) joints.emplace_back(at(move.from_line), at(move.line));
+  }
   tbb::parallel_for(std::size_t(0), plan.moves.size(), [&](std::size_t m) {
     const HeadMove& move = plan.moves[m];
     const bool shared_start = m > 0 && plan.moves[m - 1].to.tip == move.from.tip && plan.moves[m - 1].to.axis == move.from.axis;
-    const int steps = checker.sweep_steps(move.from, move.to, o.sweep_tolerance);
+    const int steps = machine ? checker.sweep_steps(move.from, move.to, o.sweep_tolerance, machine::table_turn(joints[m].first, joints[m].second))
+                              : checker.sweep_steps(move.from, move.to, o.sweep_tolerance);
     for (int s = shared_start ? 1 : 0; s <= steps; ++s) {
-      const machine::HeadPose pose = machine::interpolate(move.from, move.to, double(s) / steps);
+      const double f = double(s) / steps;
+      const machine::HeadPose pose = machine ? machine::table_between(move.from.tip, move.to.tip, joints[m].first, joints[m].second, f, machine->table)
+                                             : machine::interpolate(move.from, move.to, f);
       ++poses[m];
       if (pose.tip.z() - checker.reach() < o.check.tolerance && checker.check(pose, plate) != machine::HeadHit::none) {
         hit[m] = 2, hit_at[m] = pose.tip;

@@ -10,21 +10,29 @@
 //    (half-angle acos(1 / HT): 48.2° for HT = 1.5), tested exactly against the boxes, and the
 //    footprint area beyond the support (how far in from the edge support begins); the same test
 //    on planar layers of thickness τ0 with a vertical nozzle for comparison;
-//  - head collisions: the machine's printhead (common/machine/printhead.h, its solids swept
-//    about the axis) swept along every print move and travel leg, checked at poses between
-//    which no point of it moves more than twice machine.sweep_tolerance_mm, against the
+//  - head collisions: the machine's printhead (common/machine/printhead.h) swept along every
+//    print move and travel leg, checked at poses between which no point of it moves more than
+//    twice machine.sweep_tolerance_mm, against the
 //    material printed before the move (earlier blocks and the current block's samples but the
 //    bead being laid) and the build plate: no collision deeper than the collision tolerance
 //    plus the sweep tolerance (plus half a voxel's diagonal, since material is seen by voxel
-//    centres) is missed.
+//    centres, plus post.tolerance_mm by which the machine's tip may leave the straight move)
+//    is missed. The head is oriented as the machine turns it: the table's joints at every
+//    pose are read from the machine file post wrote (print.<kinematics>.gcode, by its N words),
+//    not solved again, because post picks each stroke's rotary solution for clearance, which
+//    the G*-code's axes alone do not say; between two poses the joints move linearly, as the
+//    controller moves them. Without a machine file (machine.kinematics = none) the head is
+//    swept about its axis.
 // Volume, coverage and the head on one voxel grid: a voxel is a bead's where its centre lies in
 // the bead's box, and holds the print-order index of the first bead sample that filled it.
 #include <Eigen/Core>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "bead_samples.h"
 #include "bead_support.h"
+#include "kinematics.h"
 #include "machine.h"
 #include "mesh.h"
 #include "voxel_grid.h"
@@ -59,6 +67,13 @@ struct VerifyOptions {
   machine::BuildPlate plate;
   double sweep_tolerance = 0.25;     // mm: see the header comment
   VerifyThresholds thresholds;
+};
+
+// What the machine runs: its table and the joints its file gives each G*-code pose.
+struct MachineRun {
+  machine::MachineOptions table;
+  std::map<std::size_t, machine::JointPose> joints;  // by G*-code line (the machine file's N words)
+  std::string file;                                   // the machine file, named in errors
 };
 
 // Where the plan goes wrong, per `;LAYER:` block (aligned with PlanSamples::blocks).
@@ -103,8 +118,11 @@ struct VerifyResult {
 
 // @param moves the plan, as parse_gstar reads print.gcode
 // @param part  the part as the plan's frame holds it (field.h5's mesh): closed, outward-oriented, mm
-// @throw InputError when the grid would be too large (see VerifyOptions::max_voxels)
-VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMesh& part, const VerifyOptions& options);
+// @param machine the machine file's joints (nullptr: none, the head swept about its axis)
+// @throw InputError when the grid would be too large (see VerifyOptions::max_voxels), or a
+//        G*-code pose has no line in the machine file
+VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMesh& part, const VerifyOptions& options,
+                         const MachineRun* machine = nullptr);
 
 // The volume a closed outward-oriented surface encloses (divergence theorem), mm³.
 double enclosed_volume(const TriangleMesh& surface);

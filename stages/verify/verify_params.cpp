@@ -24,7 +24,7 @@ std::vector<ParamSpec> param_specs() {
       number_param("max_outside", 0.005, 0, 1, "", "share of bead samples outside the part, at most"),
       number_param("max_unsupported_ratio", 0.1, 0, 1000, "", "unsupported bead area over planar slicing's, at most"),
       number_param("unsupported_floor_mm2", 5, 0, 1e9, "mm²", "unsupported bead area always allowed"),
-      integer_param("max_collisions", 0, 0, 1000000000, "moves whose swept printhead ([machine]) hits material or the plate, at most"),
+      integer_param("max_collisions", 0, 0, 1000000000, "moves whose printhead ([machine], oriented as the machine file turns it) hits material or the plate, at most"),
       bool_param("accept", false, "accept a plan that fails these thresholds (exit 0 with a warning instead of 3)"),
   };
 }

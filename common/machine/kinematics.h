@@ -1,0 +1,129 @@
+#pragma once
+// Tilting-rotary table kinematics for 5-axis machines: the nozzle is fixed and vertical (its
+// axis is the machine's +Z), the part sits on a table that turns about its own Z axis (C) and
+// tilts about the machine's Y (B-C tables) or X axis (A-C tables). The G*-code gives the tip
+// and nozzle axis in the part frame; the machine needs X Y Z (the tip in the machine frame)
+// and the two table angles that turn the part's nozzle axis onto +Z.
+//
+// The one home of the table's rotary solution (issue 15): post writes the machine file with
+// it, and the path stage, post's travels and the verifier take the head's orientation from it,
+// so that what they check is what the machine does. The printhead's tool frame (printhead.h)
+// is fixed to the machine: its z is the machine's +Z (the nozzle axis), its x the machine's +X.
+// Seen from the part, the head's x axis is therefore R^T X for the table's rotation R: the
+// nozzle axis alone does not fix it, the rotary solution does. The two solutions of an axis
+// (physical tilt +θ or -θ, the rotary angle half a turn apart) turn the head half a turn
+// about the axis; within singular_angle of vertical the rotary angle is held, and the head's
+// turn is whatever the held angle gives.
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "printhead.h"
+
+namespace isolayer::machine {
+
+struct TableAxes;
+
+enum class TableKind { BC, AC };
+
+struct MachineOptions {
+  TableKind kind = TableKind::BC;
+  // Points on the axes, in the part frame at the zero pose (the part's base plane is z = 0 on
+  // the table, its origin on the C axis unless rotary_center says otherwise): the tilt axis
+  // runs through tilt_center along Y (B-C) or X (A-C), the rotary axis through rotary_center
+  // along the table's Z.
+  Eigen::Vector3d tilt_center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rotary_center = Eigen::Vector3d::Zero();
+  std::string letters = "XYZBC";  // X Y Z, tilt, rotary, as the controller names them
+  // Limits on the values the controller sees (after the direction signs), rad and mm.
+  double tilt_min = -1.5707963267948966, tilt_max = 1.5707963267948966;
+  double rotary_min = -1e9, rotary_max = 1e9;
+  Eigen::Vector3d linear_min = Eigen::Vector3d::Constant(-1e9), linear_max = Eigen::Vector3d::Constant(1e9);
+  int tilt_direction = 1, rotary_direction = 1;  // +1, or -1 where the machine turns the other way
+  // Within this angle of vertical the rotary axis is held (its angle is ill-defined there and
+  // would spin): the axis is then reproduced to within this angle.
+  double singular_angle = 0.017453292519943295;  // 1°
+};
+
+// The table of the machine's one description ([machine], machine.h), in radians.
+// @note table.kinematics is "bc" or "ac" (a table of kinematics "none" has no solution to give)
+MachineOptions table_options(const TableAxes& table);
+
+// What the controller is told: linear axes (mm) and the tilt and rotary values (rad, signs
+// of the directions applied).
+struct JointPose {
+  Eigen::Vector3d linear = Eigen::Vector3d::Zero();
+  double tilt = 0, rotary = 0;
+};
+
+struct ToolPose {
+  Eigen::Vector3d tip;   // part frame, mm
+  Eigen::Vector3d axis;  // unit nozzle axis, part frame
+};
+
+// Joint values to tip and axis in the part frame.
+ToolPose forward_kinematics(const JointPose& joints, const MachineOptions& machine);
+
+// The head's full pose in the part frame at these joints: tip and axis as forward_kinematics,
+// and the tool frame's x axis (the machine's +X seen from the part).
+HeadPose head_pose(const JointPose& joints, const MachineOptions& machine);
+
+// Where the linear axes must put the tip when the table stands at `tilt` and `rotary` (the
+// controller's values) for the part-frame tip `tip`.
+Eigen::Vector3d machine_tip(const Eigen::Vector3d& tip, double tilt, double rotary, const MachineOptions& machine);
+
+// Which of an axis's two solutions: the one whose physical tilt (the controller's value times
+// tilt_direction) is >= 0 (positive) or < 0 (negative); nearest: the one nearer the previous
+// joints (continuous motion), as post writes by default.
+enum class Branch : std::uint8_t { nearest = 0, positive = 1, negative = 2 };
+
+// The branch a solution lies on.
+Branch branch_of(const JointPose& joints, const MachineOptions& machine);
+
+struct InverseResult {
+  std::optional<JointPose> joints;  // nullopt: no solution within the limits
+  std::string problem;              // why not, naming the axis and its limits
+  bool singular = false;            // the rotary axis was held (within singular_angle of vertical)
+};
+
+// The joint values for a pose: the machine's rotary solution, one pose at a time. Of the two
+// solutions (tilt θ or -θ, rotary half a turn apart) it picks the one `branch` names, or with
+// Branch::nearest the one nearer `previous` (continuous motion); the rotary angle is unwrapped
+// to the turn nearest its previous value. Within singular_angle of vertical it holds the
+// previous rotary angle, or with a branch named the angle half a turn from it where that gives
+// the tilt the branch's sign (the same half turn of the head about its axis).
+InverseResult inverse_kinematics(const ToolPose& pose, const std::optional<JointPose>& previous,
+                                 const MachineOptions& machine, Branch branch = Branch::nearest);
+
+// The machine's solution along a sequence of poses, as post writes it: inverse_kinematics
+// pose after pose from `previous` (the joints before the first), the branch of pose k as
+// `branches[k]` names it (empty: all nearest), and the head's full pose at each (head_pose).
+// Stops at the first pose without a solution (`problem` names it, `failed` is its index).
+struct TableMotion {
+  std::vector<JointPose> joints;
+  std::vector<HeadPose> poses;
+  std::size_t singular = 0;               // poses where the rotary axis was held
+  std::optional<std::size_t> failed;      // the first pose without a solution
+  std::string problem;
+};
+TableMotion table_motion(const std::vector<ToolPose>& poses, const std::optional<JointPose>& previous,
+                         const MachineOptions& machine, const std::vector<Branch>& branches = {});
+
+// The tool frame's x axis (part frame) of the solution on `branch` (positive or negative) for
+// the unit nozzle axis `axis`, independent of any previous pose; nullopt within
+// singular_angle of vertical (the held rotary angle decides there) or where that solution's
+// tilt is beyond the limits.
+std::optional<Eigen::Vector3d> branch_x_axis(const Eigen::Vector3d& axis, Branch branch, const MachineOptions& machine);
+
+// The head's pose a fraction s of the way from joints a to b, as the controller moves: the
+// joints linearly, the tip (which post keeps within post.tolerance_mm of the straight
+// segment) on the straight segment from tip_a to tip_b.
+HeadPose table_between(const Eigen::Vector3d& tip_a, const Eigen::Vector3d& tip_b, const JointPose& a, const JointPose& b,
+                       double s, const MachineOptions& machine);
+
+// A bound on the angle the head turns through while the joints move linearly from a to b,
+// rad: |Δtilt| + |Δrotary| (the table's angular velocity is the sum of its two axes').
+double table_turn(const JointPose& a, const JointPose& b);
+
+}  // namespace isolayer::machine
