@@ -31,10 +31,11 @@ const std::string kEpoch = "SOURCE_DATE_EPOCH=1700000000";
 // The embedded demo part: small, with a real overhang, every stage runs on it in seconds.
 std::string demo_part() { return std::string(ISOLAYER_SOURCE_DIR) + "/data/demo/mushroom.stl"; }
 
-// The demo's plan is accepted whatever its verification says: these tests are about the runner
+// The demo's plan is accepted whatever its verification and its head's collisions say (one of
+// its travels finds no route clear of the oriented head): these tests are about the runner
 // (Runner.FailingVerification* is about the verdict).
 test::Run run_demo(const std::filesystem::path& out, std::vector<std::string> extra = {}) {
-  std::vector<std::string> args = {"run", demo_part(), "-o", out.string(), "--set", "verify.accept=true"};
+  std::vector<std::string> args = {"run", demo_part(), "-o", out.string(), "--set", "verify.accept=true", "--set", "machine.accept_collisions=true"};
   args.insert(args.end(), extra.begin(), extra.end());
   return test::run_program("isolayer", args, {kEpoch});
 }
@@ -45,7 +46,7 @@ test::Run run_demo(const std::filesystem::path& out, std::vector<std::string> ex
 // Returns false when the run ended before that moment came.
 bool run_and_kill(const std::filesystem::path& out, const std::string& stage, std::chrono::milliseconds delay) {
   const std::string bin = std::string(ISOLAYER_BIN_DIR) + "/isolayer";
-  std::vector<std::string> args = {bin, "run", demo_part(), "-o", out.string(), "--set", "verify.accept=true"};
+  std::vector<std::string> args = {bin, "run", demo_part(), "-o", out.string(), "--set", "verify.accept=true", "--set", "machine.accept_collisions=true"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -446,7 +447,7 @@ namespace {
 test::Run run_demo_with_file_limit(const std::filesystem::path& out, rlim_t max_file_bytes) {
   const auto err_file = test::temp_dir("limited") / "stderr";
   const std::string bin = std::string(ISOLAYER_BIN_DIR) + "/isolayer";
-  std::vector<std::string> args = {bin, "run", demo_part(), "-o", out.string(), "--set", "verify.accept=true"};
+  std::vector<std::string> args = {bin, "run", demo_part(), "-o", out.string(), "--set", "verify.accept=true", "--set", "machine.accept_collisions=true"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
