@@ -31,11 +31,14 @@ const std::string kEpoch = "SOURCE_DATE_EPOCH=1700000000";
 // The embedded demo part: small, with a real overhang, every stage runs on it in seconds.
 std::string demo_part() { return std::string(ISOLAYER_SOURCE_DIR) + "/data/demo/mushroom.stl"; }
 
-// The demo's plan is accepted whatever its verification and its head's collisions say (one of
-// its travels finds no route clear of the oriented head): these tests are about the runner
-// (Runner.FailingVerification* is about the verdict).
+// The demo as the README runs it: on volume layers (on surface layers the demo's plan fails,
+// its head buried in the cap's underside, README). Its plan is accepted whatever its
+// verification says: these tests are about the runner (Runner.FailingVerification* is about
+// the verdict).
+const std::vector<std::string> kDemoSets = {"--set", "slice.layers=volume", "--set", "verify.accept=true"};
 test::Run run_demo(const std::filesystem::path& out, std::vector<std::string> extra = {}) {
-  std::vector<std::string> args = {"run", demo_part(), "-o", out.string(), "--set", "verify.accept=true", "--set", "machine.accept_collisions=true"};
+  std::vector<std::string> args = {"run", demo_part(), "-o", out.string()};
+  args.insert(args.end(), kDemoSets.begin(), kDemoSets.end());
   args.insert(args.end(), extra.begin(), extra.end());
   return test::run_program("isolayer", args, {kEpoch});
 }
@@ -46,7 +49,8 @@ test::Run run_demo(const std::filesystem::path& out, std::vector<std::string> ex
 // Returns false when the run ended before that moment came.
 bool run_and_kill(const std::filesystem::path& out, const std::string& stage, std::chrono::milliseconds delay) {
   const std::string bin = std::string(ISOLAYER_BIN_DIR) + "/isolayer";
-  std::vector<std::string> args = {bin, "run", demo_part(), "-o", out.string(), "--set", "verify.accept=true", "--set", "machine.accept_collisions=true"};
+  std::vector<std::string> args = {bin, "run", demo_part(), "-o", out.string()};
+  args.insert(args.end(), kDemoSets.begin(), kDemoSets.end());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -307,8 +311,8 @@ TEST(Runner, CurvedLayerStagesRefuseBadParametersAndMissingInputs) {
 // verify.accept keeps it with exit 0. (The thresholds are set so that the demo must fail.)
 TEST(Runner, FailingVerificationExitsThreeWithTheReasons) {
   const auto out = test::temp_dir("runner") / "strict";
-  const std::vector<std::string> strict = {"run", demo_part(), "-o", out.string(), "--set", "verify.max_volume_ratio=0.5",
-                                           "--set", "verify.min_volume_ratio=0.4"};
+  const std::vector<std::string> strict = {"run", demo_part(), "-o", out.string(), "--set", "slice.layers=volume",
+                                           "--set", "verify.max_volume_ratio=0.5", "--set", "verify.min_volume_ratio=0.4"};
   const auto first = test::run_program("isolayer", strict, {kEpoch});
   ASSERT_EQ(first.status, 3) << first.err;
   EXPECT_NE(first.err.find("deposited volume is"), std::string::npos) << first.err;
@@ -447,7 +451,8 @@ namespace {
 test::Run run_demo_with_file_limit(const std::filesystem::path& out, rlim_t max_file_bytes) {
   const auto err_file = test::temp_dir("limited") / "stderr";
   const std::string bin = std::string(ISOLAYER_BIN_DIR) + "/isolayer";
-  std::vector<std::string> args = {bin, "run", demo_part(), "-o", out.string(), "--set", "verify.accept=true", "--set", "machine.accept_collisions=true"};
+  std::vector<std::string> args = {bin, "run", demo_part(), "-o", out.string()};
+  args.insert(args.end(), kDemoSets.begin(), kDemoSets.end());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -19,12 +19,13 @@ using namespace isolayer;
 
 namespace {
 
-// The demo's artefacts, made once (the plan is accepted whatever its verification says).
+// The demo's artefacts, made once as the README runs it (volume layers), the plan accepted
+// whatever its verification says.
 const std::filesystem::path& demo_run() {
   static const std::filesystem::path out = [] {
     const auto dir = test::temp_dir("readers") / "out";
     const auto r = test::run_program("isolayer", {"run", std::string(ISOLAYER_SOURCE_DIR) + "/data/demo/mushroom.stl", "-o",
-                                                  dir.string(), "-q", "--set", "verify.accept=true"});
+                                                  dir.string(), "-q", "--set", "slice.layers=volume", "--set", "verify.accept=true"});
     EXPECT_EQ(r.status, 0) << r.err;
     return dir;
   }();

@@ -182,9 +182,61 @@ TableMotion table_motion(const std::vector<ToolPose>& poses, const std::optional
   return out;
 }
 
+bool singular_axis(const Eigen::Vector3d& axis, const MachineOptions& m) {
+  return std::acos(std::clamp(axis.normalized().z(), -1.0, 1.0)) < m.singular_angle;
+}
+
+bool clear_in(std::uint8_t clear, Branch branch) {
+  if (branch == Branch::nearest) return clear != 0;
+  return (clear & (branch == Branch::positive ? 1u : 2u)) != 0;
+}
+
+StrokeSolution stroke_solution(const std::vector<Eigen::Vector3d>& axes, const std::vector<std::uint8_t>& clear,
+                               const MachineOptions& m, Branch prefer) {
+  const std::size_t n = axes.size();
+  const auto unclear = [&](const std::vector<Branch>& b) {
+    std::size_t bad = 0;
+    for (std::size_t i = 0; i < n && !clear.empty(); ++i) bad += !clear_in(clear[i], b[i]);
+    return bad;
+  };
+  StrokeSolution out;
+  out.branches.assign(n, Branch::nearest);
+  std::size_t f = 0;
+  while (f < n && singular_axis(axes[f], m)) ++f;
+  if (f == n) {  // held throughout: the swept head was checked
+    out.solved = true;
+    out.unclear = unclear(out.branches);
+    return out;
+  }
+  // The solution alone matters, not the turn it is unwrapped to nor where the tip goes.
+  MachineOptions free = m;
+  free.rotary_min = -std::numeric_limits<double>::infinity(), free.rotary_max = std::numeric_limits<double>::infinity();
+  free.linear_min.setConstant(-std::numeric_limits<double>::infinity());
+  free.linear_max.setConstant(std::numeric_limits<double>::infinity());
+  std::vector<ToolPose> poses;
+  for (const Eigen::Vector3d& a : axes) poses.push_back({Eigen::Vector3d::Zero(), a.normalized()});
+  const Branch first = prefer == Branch::negative ? Branch::negative : Branch::positive;
+  const Branch other = first == Branch::positive ? Branch::negative : Branch::positive;
+  for (const Branch start : {first, other}) {
+    const InverseResult at = inverse_kinematics(poses[f], std::nullopt, free, start);
+    if (!at.joints) continue;  // beyond the tilt limits
+    std::vector<Branch> forced(n, Branch::nearest);
+    forced[f] = start;
+    const TableMotion t = table_motion(poses, at.joints, free, forced);  // held at pose f's angle before it
+    if (t.failed) continue;
+    std::vector<Branch> b(n, Branch::nearest);
+    for (std::size_t i = f; i < n; ++i)
+      if (!singular_axis(axes[i], m)) b[i] = branch_of(t.joints[i], m);
+    const std::size_t bad = unclear(b);
+    if (!out.solved || bad < out.unclear) out.branches = std::move(b), out.unclear = bad, out.solved = true;
+  }
+  if (!out.solved) out.unclear = unclear(out.branches);
+  return out;
+}
+
 std::optional<Eigen::Vector3d> branch_x_axis(const Eigen::Vector3d& axis, Branch branch, const MachineOptions& m) {
   const Eigen::Vector3d a = axis.normalized();
-  if (std::acos(std::clamp(a.z(), -1.0, 1.0)) < m.singular_angle) return std::nullopt;
+  if (singular_axis(a, m)) return std::nullopt;
   // The solution alone matters, not the turn it is unwrapped to: no rotary limits, no tip.
   MachineOptions free = m;
   free.rotary_min = -std::numeric_limits<double>::infinity(), free.rotary_max = std::numeric_limits<double>::infinity();

@@ -15,6 +15,7 @@
 // about the axis; within singular_angle of vertical the rotary angle is held, and the head's
 // turn is whatever the held angle gives.
 #include <Eigen/Core>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -109,6 +110,36 @@ struct TableMotion {
 };
 TableMotion table_motion(const std::vector<ToolPose>& poses, const std::optional<JointPose>& previous,
                          const MachineOptions& machine, const std::vector<Branch>& branches = {});
+
+// The rotary solution a stroke is printed in (issue 15), decided here alone so that the path
+// stage (which keeps the head clear in it) and post (which writes it) agree by construction. A
+// stroke never changes solution on the way (that is a half turn of the table while printing):
+// it starts on one of the two solutions at its first pose outside the singular zone and goes
+// on by continuity (table_motion, nearest); before that pose the rotary angle is held at that
+// pose's angle. It is independent of the joints before the stroke (which the path stage cannot
+// know): post makes the travel bring the table there. Of the two starts, the one whose
+// solutions `clear` marks clear at the most poses; on a tie `prefer` (post: the start nearer
+// its joints, the table's shortest motion; the path stage: positive), so that where the
+// solutions tie with every pose clear either start keeps what the path stage checked.
+// @param axes  unit nozzle axes (part frame), one per pose
+// @param clear per pose, Stroke::clear_branches: bit 0 the positive solution's head clear, bit 1
+//              the negative's (within the singular zone, where the swept head was checked, any
+//              bit: clear); empty: every pose clear
+// @param prefer positive or negative (nearest: positive)
+struct StrokeSolution {
+  std::vector<Branch> branches;  // per pose: positive or negative; nearest within singular_angle of vertical (held)
+  std::size_t unclear = 0;       // poses whose solution `clear` does not mark clear
+  bool solved = false;           // false: neither start is within the tilt limits (all nearest)
+};
+StrokeSolution stroke_solution(const std::vector<Eigen::Vector3d>& axes, const std::vector<std::uint8_t>& clear,
+                               const MachineOptions& machine, Branch prefer = Branch::positive);
+
+// Whether `clear` (Stroke::clear_branches' bits) marks the head clear in solution `branch`
+// (nearest: within the singular zone, either bit).
+bool clear_in(std::uint8_t clear, Branch branch);
+
+// Within singular_angle of vertical: the rotary angle is held there.
+bool singular_axis(const Eigen::Vector3d& axis, const MachineOptions& machine);
 
 // The tool frame's x axis (part frame) of the solution on `branch` (positive or negative) for
 // the unit nozzle axis `axis`, independent of any previous pose; nullopt within

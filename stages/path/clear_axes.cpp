@@ -66,13 +66,14 @@ void clear_stroke_axes(Stroke& s, const std::vector<Vec3>& support, int half_win
   }
   // The solution each point will be printed in (a stroke keeps its solution): its axis must be
   // clear in that one; none known (no table): in any.
-  const std::vector<machine::Branch> solutions = clearance.stroke_solutions(paper, s.clear_branches);
+  std::vector<machine::Branch> solutions = clearance.stroke_solution(paper, s.clear_branches).branches;
   const auto solution = [&](std::size_t i) { return solutions.empty() ? machine::Branch::nearest : solutions[i]; };
   for (std::size_t i = 0; i < n; ++i) {
-    if (!solutions.empty() && hit[i] == HeadHit::none && (s.clear_branches[i] & (solutions[i] == machine::Branch::positive ? 1 : 2)) == 0)
+    if (!solutions.empty() && hit[i] == HeadHit::none && !machine::clear_in(s.clear_branches[i], solutions[i]))
       hit[i] = HeadHit::material;  // clear only in the other solution
     any |= hit[i] != HeadHit::none;
   }
+  const std::size_t unresolved_before = fig.unresolved.size();
   if (any) {
     // Where the paper's axis hits, the nearest supported clear axis (the target); elsewhere
     // the paper's axis is the target, clear as checked.
@@ -104,9 +105,34 @@ void clear_stroke_axes(Stroke& s, const std::vector<Vec3>& support, int half_win
       s.axes[i] = a;
     }
   }
+  for (std::size_t i = 0; i < n; ++i)
+    if (s.axes[i] != paper[i]) s.clear_branches[i] = clearance.branches(s.positions[i], s.axes[i]).clear;
+  // Post prints the stroke in the solution machine::stroke_solution gives for the final axes
+  // (the same call): the changed axes may have moved it from the one the first verdicts had.
+  // Where that solution is not clear, the point's axis is chosen again in it, once (without
+  // smoothing); what is still not clear in the solution of the axes after that is unresolved.
+  std::vector<bool> reported(n, false);
+  for (std::size_t u = unresolved_before; u < fig.unresolved.size(); ++u) reported[fig.unresolved[u].point] = true;
+  for (int round = 0; round < 2 && !solutions.empty(); ++round) {
+    solutions = clearance.stroke_solution(s.axes, s.clear_branches).branches;
+    bool moved = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (reported[i] || machine::clear_in(s.clear_branches[i], solutions[i])) continue;
+      if (round == 0) {
+        if (const auto c = nearest_clear_axis(s.positions[i], support[i], s.axes[i], pattern, cone, clearance, solutions[i])) {
+          s.axes[i] = *c;
+          s.clear_branches[i] = clearance.branches(s.positions[i], s.axes[i]).clear;
+          moved = true;
+          continue;
+        }
+      }
+      reported[i] = true;
+      fig.unresolved.push_back({pass.order, pass.patch, pass.pass, pass.pass_count, stroke_index, i, s.positions[i], HeadHit::material});
+    }
+    if (!moved) break;
+  }
   for (std::size_t i = 0; i < n; ++i) {
     const double change = angle_between(s.axes[i], paper[i]);
-    if (s.axes[i] != paper[i]) s.clear_branches[i] = clearance.branches(s.positions[i], s.axes[i]).clear;
     if (change > 0) ++fig.changed;
     fig.max_change = std::max(fig.max_change, change);
   }

@@ -60,26 +60,9 @@ HeadHit HeadClearance::check(const Vec3& tip, const Vec3& axis, machine::Branch 
   return first;
 }
 
-std::vector<machine::Branch> HeadClearance::stroke_solutions(const std::vector<Vec3>& axes, const std::vector<std::uint8_t>& clear) const {
-  if (!table_ || axes.empty()) return {};
-  std::vector<machine::ToolPose> poses;
-  for (const Vec3& a : axes) poses.push_back({Vec3::Zero(), a.normalized()});
-  std::vector<machine::Branch> best;
-  std::size_t best_bad = std::numeric_limits<std::size_t>::max();
-  for (const machine::Branch start : {machine::Branch::positive, machine::Branch::negative}) {
-    std::vector<machine::Branch> forced(poses.size(), machine::Branch::nearest);
-    forced.front() = start;
-    const machine::TableMotion t = machine::table_motion(poses, std::nullopt, *table_, forced);
-    if (t.failed) continue;
-    std::vector<machine::Branch> labels;
-    std::size_t bad = 0;
-    for (std::size_t i = 0; i < poses.size(); ++i) {
-      labels.push_back(machine::branch_of(t.joints[i], *table_));
-      bad += (clear[i] & (labels.back() == machine::Branch::positive ? 1 : 2)) == 0;
-    }
-    if (bad < best_bad) best = std::move(labels), best_bad = bad;
-  }
-  return best;
+machine::StrokeSolution HeadClearance::stroke_solution(const std::vector<Vec3>& axes, const std::vector<std::uint8_t>& clear) const {
+  if (!table_) return {};
+  return machine::stroke_solution(axes, clear, *table_);
 }
 
 BranchClearance HeadClearance::branches(const Vec3& tip, const Vec3& axis) const {

@@ -62,11 +62,10 @@ class HeadClearance {
   // near vertical or without a table); nearest: either, as above.
   HeadHit check(const Eigen::Vector3d& tip, const Eigen::Vector3d& axis, machine::Branch branch = machine::Branch::nearest) const;
 
-  // The solution of each point of a stroke with these axes, as the table goes along it by
-  // continuity from the start (machine::table_motion), for the start whose solutions agree with
-  // `clear` (Stroke::clear_branches) at the most points: a stroke cannot change solution on the
-  // way, so the axes chosen for clearance must be clear in these. Empty without a table.
-  std::vector<machine::Branch> stroke_solutions(const std::vector<Eigen::Vector3d>& axes, const std::vector<std::uint8_t>& clear) const;
+  // The solution each point of a stroke with these axes is printed in: machine::stroke_solution,
+  // the one function post takes it from too (with its own tie-break, see there), so a stroke's
+  // axes must be clear in these. Empty branches without a table.
+  machine::StrokeSolution stroke_solution(const std::vector<Eigen::Vector3d>& axes, const std::vector<std::uint8_t>& clear) const;
 
   // Which solutions keep the head clear at this pose (see above).
   BranchClearance branches(const Eigen::Vector3d& tip, const Eigen::Vector3d& axis) const;

@@ -191,37 +191,46 @@ class Planner {
     return axis == to_axis ? branch : machine::Branch::nearest;
   }
 
-  // The solution a stroke starts on: of the two at its first point, the one along which
-  // path.h5 found the head clear at the most points (the nearest first, so that a tie keeps the
-  // table's shortest motion); near vertical, the held rotary angle or half a turn from it
-  // (inverse_kinematics), which decides the solution the stroke goes on with. Nearest where no
-  // table is known or the path stage did not check.
-  machine::Branch stroke_branch(const path::Stroke& s) {
-    if (!o_.table || table_lost_ || s.clear_branches.empty()) return machine::Branch::nearest;
+  // The solutions a stroke is printed in, per point: machine::stroke_solution, the one function
+  // the path stage kept the head clear by (its clear_branches), on a tie the start nearer the
+  // machine's joints (the table's shortest motion). Each point outside the singular zone is
+  // written on its solution; within it the rotary angle is held (nearest). A stroke that starts
+  // within it starts on the branch whose held angle (the joints' or half a turn from them) is
+  // nearer the angle of the stroke's first point outside it, so that the table turns least
+  // there. Empty (all nearest) where no table is known or the path stage did not check.
+  std::vector<machine::Branch> stroke_branches(const path::Stroke& s) {
+    if (!o_.table || table_lost_ || s.clear_branches.empty()) return {};
+    std::vector<Vec3> axes;
     std::vector<machine::ToolPose> poses;
-    for (std::size_t i = 0; i < s.size(); ++i) poses.push_back({s.positions[i], s.axes[i].normalized()});
-    const machine::InverseResult first = machine::inverse_kinematics(poses.front(), joints_, *o_.table);
-    if (!first.joints) return machine::Branch::nearest;
-    const machine::Branch natural = machine::branch_of(*first.joints, *o_.table);
-    const machine::Branch other = natural == machine::Branch::positive ? machine::Branch::negative : machine::Branch::positive;
-    machine::Branch best = natural;
-    std::size_t best_bad = std::numeric_limits<std::size_t>::max();
-    for (const machine::Branch b : {natural, other}) {
-      std::vector<machine::Branch> branches(poses.size(), machine::Branch::nearest);
-      branches.front() = b;
-      const machine::TableMotion t = machine::table_motion(poses, joints_, *o_.table, branches);
-      if (t.failed) continue;
-      std::size_t bad = 0;
-      for (std::size_t i = 0; i < poses.size(); ++i) {
-        const int bit = machine::branch_of(t.joints[i], *o_.table) == machine::Branch::positive ? 1 : 2;
-        bad += (s.clear_branches[i] & bit) == 0;
-      }
-      if (bad < best_bad) best = b, best_bad = bad;
-      if (bad == 0) break;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      axes.push_back(s.axes[i].normalized());
+      poses.push_back({s.positions[i], axes.back()});
     }
-    if (best != natural) ++plan_.stats.branch_changes;
-    if (best_bad != std::numeric_limits<std::size_t>::max()) plan_.stats.branch_conflicts += best_bad;
-    return best;
+    std::size_t f = 0;
+    while (f < axes.size() && machine::singular_axis(axes[f], *o_.table)) ++f;
+    if (f == axes.size()) return {};  // held throughout
+    const machine::InverseResult at = machine::inverse_kinematics(poses[f], joints_, *o_.table);
+    if (!at.joints) return {};
+    const machine::Branch natural = machine::branch_of(*at.joints, *o_.table);
+    machine::StrokeSolution solution = machine::stroke_solution(axes, s.clear_branches, *o_.table, natural);
+    if (!solution.solved) return {};
+    plan_.stats.branch_conflicts += solution.unclear;
+    if (solution.branches[f] != natural) ++plan_.stats.branch_changes;
+    if (f > 0) {
+      // The start's branch within the singular zone: the one that turns the table least at pose f.
+      double least = std::numeric_limits<double>::infinity();
+      machine::Branch start = machine::Branch::nearest;
+      for (const machine::Branch b : {machine::Branch::positive, machine::Branch::negative}) {
+        std::vector<machine::Branch> forced(solution.branches.begin(), solution.branches.begin() + long(f) + 1);
+        forced.front() = b;
+        const machine::TableMotion t = machine::table_motion({poses.begin(), poses.begin() + long(f) + 1}, joints_, *o_.table, forced);
+        if (t.failed) continue;
+        const double turn = machine::table_turn(t.joints[f - 1], t.joints[f]);
+        if (turn < least) least = turn, start = b;
+      }
+      solution.branches.front() = start;
+    }
+    return solution.branches;
   }
 
   void set_retracted(bool r) {
@@ -258,19 +267,22 @@ class Planner {
       for (const auto& s : pass->strokes) {
         if (s.size() < 2) continue;
         set_retracted(true);
-        travel_to(s.positions.front(), s.axes.front().normalized(), stroke_branch(s));
+        const std::vector<machine::Branch> branches = stroke_branches(s);
+        travel_to(s.positions.front(), s.axes.front().normalized(), branches.empty() ? machine::Branch::nearest : branches.front());
         set_retracted(false);
         if (!joined) add_pass_surface(g, *pass), joined = true;
-        print_stroke(s);
+        print_stroke(s, branches);
       }
     }
   }
 
-  void print_stroke(const path::Stroke& s) {
+  // `branches`: per point the solution (stroke_branches; empty: nearest).
+  void print_stroke(const path::Stroke& s, const std::vector<machine::Branch>& branches) {
     for (std::size_t i = 1; i < s.size(); ++i) {
       e_ += s.extrusion[i];
       plan_.stats.print_length_mm += (s.positions[i] - s.positions[i - 1]).norm();
-      push(Move::Kind::Print, s.positions[i], s.axes[i].normalized(), o_.print_feed);
+      push(Move::Kind::Print, s.positions[i], s.axes[i].normalized(), o_.print_feed,
+           branches.empty() ? machine::Branch::nearest : branches[i]);
     }
     here_ = Here{s.positions.back(), s.axes.back().normalized()};
     ++plan_.stats.strokes;

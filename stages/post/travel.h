@@ -44,8 +44,9 @@ struct TravelOptions {
   double sweep_tolerance = 0.25;  // mm
   // The table the machine file is written for: the head is then checked in the orientation its
   // rotary solution gives (kinematics.h, the same solution write_machine_gcode takes), along
-  // each leg as the controller moves its joints; each stroke starts on the solution whose head
-  // the path stage found clear along it (Stroke::clear_branches). None: the swept head.
+  // each leg as the controller moves its joints; each stroke is printed in the solution
+  // machine::stroke_solution gives from the path stage's verdicts (Stroke::clear_branches), the
+  // function the path stage chose its axes by. None: the swept head.
   std::optional<machine::MachineOptions> table;
 };
 
@@ -65,7 +66,7 @@ struct TravelStats {
   std::size_t unresolved = 0;      // travels for which no clear route was found (reported, counted)
   std::size_t head_poses = 0;      // head poses checked along the routes tried
   std::size_t branch_changes = 0;  // strokes started on the other rotary solution than the nearest, for clearance
-  std::size_t branch_conflicts = 0;  // points of strokes on which neither solution is clear throughout (path's verdicts)
+  std::size_t branch_conflicts = 0;  // points printed in a solution path's verdicts do not mark clear (machine::stroke_solution)
   std::vector<UnresolvedTravel> unresolved_travels;
   double max_lift_mm = 0;
   double print_length_mm = 0, travel_length_mm = 0;
@@ -76,7 +77,8 @@ struct MovePlan {
   std::vector<Move> moves;
   TravelStats stats;
   // Per pose (travel and print moves, in order), the rotary solution the machine file takes
-  // (write_machine_gcode's `branches`): nearest, or the one chosen at a stroke's start.
+  // (write_machine_gcode's `branches`): a stroke's points as machine::stroke_solution gives them
+  // (nearest where the rotary angle is held), its travel's on the way nearest.
   std::vector<machine::Branch> branches;
 };
 
