@@ -232,3 +232,61 @@ TEST(Orientation, NearVerticalABranchHoldsTheRotaryAngleOrHalfATurnFromIt) {
   const auto same = machine::inverse_kinematics({Vec3::Zero(), a}, prev, m, machine::branch_of(*nearest.joints, m));
   EXPECT_DOUBLE_EQ(same.joints->rotary, prev.rotary);
 }
+
+// A stroke that starts near vertical (held rotary angle) and leans to 30°: stroke_solution,
+// the one function path and post take a stroke's solution from, labels its points outside the
+// singular zone on the start the verdicts mark clear, and post's machine file prints every
+// such point on exactly that label (the sign of its tilt), starting from a table turned
+// 100° away (the held start is the half turn nearest where the stroke leaves vertical).
+TEST(Orientation, PostPrintsAStrokeOnTheSolutionStrokeSolutionGives) {
+  const machine::MachineOptions m = bc_table();
+  path::Stroke s;
+  for (int i = 0; i <= 12; ++i) {
+    s.positions.emplace_back(i, 0, 1);
+    s.axes.push_back(leaning(i < 3 ? 0.0 : 2.5 * i * kDeg));
+    s.thickness.push_back(0.5);
+    s.extrusion.push_back(i ? 0.05 : 0.0);
+    s.linked.push_back(false);
+  }
+  for (const std::uint8_t clear : {std::uint8_t(1), std::uint8_t(2)}) {
+    s.clear_branches.assign(s.size(), clear);
+    const machine::StrokeSolution sol = machine::stroke_solution(s.axes, s.clear_branches, m);
+    ASSERT_TRUE(sol.solved);
+    EXPECT_EQ(sol.unclear, 0u);
+    const machine::Branch want = clear == 1 ? machine::Branch::positive : machine::Branch::negative;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      EXPECT_EQ(sol.branches[i], machine::singular_axis(s.axes[i], m) ? machine::Branch::nearest : want) << i;
+
+    // A first stroke leaning 100° around the rotary axis, then this one.
+    path::Stroke first = s;
+    for (auto& a : first.axes) a = Eigen::AngleAxisd(100 * kDeg, Vec3::UnitZ()) * leaning(40 * kDeg);
+    for (auto& p : first.positions) p.y() += 5;
+    first.clear_branches.assign(first.size(), 3);
+    path::Toolpath tp;
+    tp.passes.emplace_back();
+    tp.passes.front().strokes = {first, s};
+    TriangleMesh flat;
+    flat.V.resize(4, 3);
+    flat.V << -2, -2, 1, 14, -2, 1, 14, 8, 1, -2, 8, 1;
+    flat.F.resize(2, 3);
+    flat.F << 0, 1, 2, 0, 2, 3;
+    post::TravelOptions o;
+    o.table = m;
+    const post::MovePlan plan = post::plan_moves(tp, {flat}, o);
+    const std::vector<post::Move> moves = post::parse_gstar(post::write_gstar(plan.moves, {}), "print.gcode");
+    post::MachineCodeOptions mo;
+    mo.machine = m;
+    const auto joints = post::machine_joints(post::write_machine_gcode(moves, mo, {}, plan.branches).text, m);
+    // The second stroke's print moves: the last 12.
+    std::vector<const post::Move*> prints;
+    for (const post::Move& mv : moves)
+      if (mv.kind == post::Move::Kind::Print) prints.push_back(&mv);
+    ASSERT_EQ(prints.size(), 24u);
+    for (std::size_t i = 1; i < s.size(); ++i) {
+      const post::Move& mv = *prints[12 + i - 1];
+      if (machine::singular_axis(s.axes[i], m)) continue;
+      EXPECT_EQ(machine::branch_of(joints.at(mv.line), m), want) << "point " << i;
+    }
+    EXPECT_EQ(plan.stats.branch_conflicts, 0u);
+  }
+}
