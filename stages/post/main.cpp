@@ -58,6 +58,9 @@ void run(const StageContext& ctx) {
            " over the top, " + std::to_string(files.travel.searched) + " searched)" +
            (files.machine ? ", " + std::to_string(files.machine->lines) + " machine lines" : ""));
   warn_unresolved(files.travel);
+  if (files.travel.rotary_wraps > 0)
+    log_line("warning: on " + std::to_string(files.travel.rotary_wraps) +
+             " print moves the table turns by more than half a turn (wound up to its rotary limit): the head spins while printing");
   // The path's unresolved points (its report's collision key), to which the travels add.
   post::CollisionTotals collision{0, m.accept_collisions};
   if (const auto text = h5::Reader(ctx.inputs.at(0)).string_attribute("", "report")) {

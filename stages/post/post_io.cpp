@@ -30,6 +30,7 @@ nlohmann::json travel_json(const TravelStats& t) {
           {"head_poses", t.head_poses},
           {"branch_changes", t.branch_changes},
           {"branch_conflict_points", t.branch_conflicts},
+          {"rotary_wraps", t.rotary_wraps},
           {"search_expanded_nodes", t.search_expanded},
           {"unresolved", t.unresolved},
           {"unresolved_travels", unresolved},

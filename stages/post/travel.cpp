@@ -180,6 +180,8 @@ class Planner {
     // The machine's joints as write_machine_gcode will solve them, pose after pose.
     if (o_.table && !table_lost_) {
       const machine::InverseResult r = machine::inverse_kinematics({tip, axis.normalized()}, joints_, *o_.table, branch);
+      if (r.joints && joints_ && kind == Move::Kind::Print && std::abs(r.joints->rotary - joints_->rotary) > std::numbers::pi)
+        ++plan_.stats.rotary_wraps;
       if (r.joints) joints_ = r.joints;
       else table_lost_ = true;  // out of the machine's reach: write_machine_gcode refuses the plan, naming the pose
     }

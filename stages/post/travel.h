@@ -67,6 +67,11 @@ struct TravelStats {
   std::size_t head_poses = 0;      // head poses checked along the routes tried
   std::size_t branch_changes = 0;  // strokes started on the other rotary solution than the nearest, for clearance
   std::size_t branch_conflicts = 0;  // points printed in a solution path's verdicts do not mark clear (machine::stroke_solution)
+  // Print moves over which the rotary axis turns by more than half a turn: the table has wound
+  // up to its rotary limit and the solution's turn within the limits is a full turn away, so
+  // the head spins about its axis while printing (neither the path stage nor the travels
+  // check that; the verifier's oriented head does).
+  std::size_t rotary_wraps = 0;
   std::vector<UnresolvedTravel> unresolved_travels;
   double max_lift_mm = 0;
   double print_length_mm = 0, travel_length_mm = 0;
