@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 namespace isolayer::fill {
 namespace {
@@ -49,6 +50,37 @@ std::vector<Point> hole_seeds(const CDT& cdt, const PolygonWithHoles& poly, cons
   return seeds;
 }
 
+// 100 times what a mesh of equilateral triangles of the target edge would need for the
+// polygon's area and boundary, and a floor for small polygons with short edges.
+std::size_t refinement_point_cap(const PolygonWithHoles& poly, double edge) {
+  double area = 0, perimeter = 0;
+  std::size_t corners = 0;
+  for (const Points2& p : poly.loops) {
+    for (Eigen::Index i = 0; i < p.rows(); ++i) {
+      const Eigen::Index j = (i + 1) % p.rows();
+      area += 0.5 * (p(i, 0) * p(j, 1) - p(j, 0) * p(i, 1));
+      perimeter += (p.row(j) - p.row(i)).norm();
+    }
+    corners += static_cast<std::size_t>(p.rows());
+  }
+  const double needed = 2.31 * std::abs(area) / (edge * edge) + perimeter / edge + static_cast<double>(corners);
+  return 10000 + static_cast<std::size_t>(100 * needed);
+}
+
+std::string too_many_points(const PolygonWithHoles& poly, double edge, std::size_t cap) {
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Points2& p : poly.loops)
+    for (Eigen::Index i = 0; i < p.rows(); ++i) {
+      lo = lo.cwiseMin(p.row(i).transpose());
+      hi = hi.cwiseMax(p.row(i).transpose());
+    }
+  const Eigen::Vector2d size = hi - lo;
+  return "delaunay_refinement: the polygon (" + std::to_string(poly.loops.size()) + " loops, " +
+         std::to_string(size.x()) + " x " + std::to_string(size.y()) + " mm in its plane) needs more than " +
+         std::to_string(cap) + " points for edges of " + std::to_string(edge) +
+         " mm and the angle bound: a sliver or nearly touching loops, far thinner than the edge";
+}
+
 }  // namespace
 
 PlanarMesh delaunay_refinement(const PolygonWithHoles& poly, const DelaunayRefinementOptions& o) {
@@ -65,7 +97,15 @@ PlanarMesh delaunay_refinement(const PolygonWithHoles& poly, const DelaunayRefin
   if (cdt.number_of_vertices() != polygon_vertices)
     throw std::runtime_error("delaunay_refinement: the polygon has repeated points");
   const std::vector<Point> seeds = hole_seeds(cdt, poly, handles);
-  CGAL::refine_Delaunay_mesh_2(cdt, seeds.begin(), seeds.end(), Criteria(o.shape_bound, o.target_edge), false);
+  // Step by step (the same insertions as CGAL::refine_Delaunay_mesh_2) so that a polygon
+  // that would need far more points than its size asks for fails loudly instead of eating
+  // all memory: a sliver w wide needs about length / w points for the angle bound.
+  CGAL::Delaunay_mesher_2<CDT, Criteria> mesher(cdt, Criteria(o.shape_bound, o.target_edge));
+  mesher.set_seeds(seeds.begin(), seeds.end(), false);
+  mesher.init();
+  const std::size_t cap = refinement_point_cap(poly, o.target_edge);
+  while (mesher.step_by_step_refine_mesh())
+    if (cdt.number_of_vertices() > cap) throw std::runtime_error(too_many_points(poly, o.target_edge, cap));
 
   PlanarMesh mesh;
   std::map<CDT::Vertex_handle, int> index;

@@ -355,9 +355,13 @@ Decomposition decompose_planar(const field::FieldResult& field, const harmonic::
   const contours::FieldSurface surface(field.mesh, height, field.normals);
   std::vector<Build> builds;
   contours::LayerBelow below = contours::base_layer(field.mesh, field.base.l0.data);
-  for (double delta = 0; delta + o.fixed_interval < surface.delta_max; delta = builds.back().level.delta) {
+  // Level k at k · interval (not accumulated), while at least half an interval below the top:
+  // with the interval top / (n + 1), levels 1..n. Accumulated, the rounding let an (n + 1)-th
+  // level through at the very top, where the contour of a rounded crest is a sliver a few µm
+  // wide (the 0.8 mm fin of tests/data/remesh/fin.off: fill's refinement ran out of memory).
+  for (int k = 1; k * o.fixed_interval < surface.delta_max - 0.5 * o.fixed_interval; ++k) {
     Build b;
-    b.level = contours::make_level(surface, surface.contour(delta + o.fixed_interval), o.fixed_interval, below);
+    b.level = contours::make_level(surface, surface.contour(k * o.fixed_interval), o.fixed_interval, below);
     below = contours::layer_below(b.level.contour, b.level.patches);
     builds.push_back(std::move(b));
   }
