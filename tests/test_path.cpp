@@ -79,6 +79,26 @@ TEST(Path, FlatDiskGivesConcentricCirclesAtTheStepOver) {
   EXPECT_DOUBLE_EQ(st.thickness_in_bounds, double(st.points));
 }
 
+// A patch nowhere s_d/2 from its boundary takes no bead of width s_d: no pass, and the
+// statistics say so with its area and width (path.narrow_patches in report.json), where it was
+// dropped without a word. Just wider, it gets its one ring.
+TEST(Path, PatchNarrowerThanABeadIsReportedNotPrinted) {
+  path::PathOptions o;  // s_d = 1 mm
+  const Layer narrow = disk_layer(0.35, 12, 1.0, [](const Vec3& p) { return Vec3(p.x(), p.y(), 0.5); });
+  path::PatchStatistics st;
+  EXPECT_TRUE(path::plan_patch(view(narrow), Vec3(100, 0, 1), o, &st).empty());
+  EXPECT_TRUE(st.narrow);
+  EXPECT_EQ(st.rings, 0u);
+  EXPECT_NEAR(st.area, M_PI * 0.35 * 0.35, 0.02 * M_PI * 0.35 * 0.35);
+  EXPECT_NEAR(st.width, 0.7, 0.07);
+  EXPECT_LT(radius(st.widest), 0.1);  // the widest point is the centre
+
+  const Layer wide = disk_layer(0.65, 20, 1.0, [](const Vec3& p) { return Vec3(p.x(), p.y(), 0.5); });
+  EXPECT_EQ(path::plan_patch(view(wide), Vec3(100, 0, 1), o, &st).size(), 1u);
+  EXPECT_FALSE(st.narrow);
+  EXPECT_EQ(st.rings, 1u);
+}
+
 TEST(Path, SeamsOfSuccessiveRingsDoNotLineUp) {
   const Layer l = disk_layer(10, 40, 1.0, [](const Vec3& p) { return Vec3(p.x(), p.y(), 0.5); });
   const auto passes = path::plan_patch(view(l), Vec3(100, 0, 1), path::PathOptions{});

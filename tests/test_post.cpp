@@ -887,6 +887,20 @@ TEST(RunSummary, TellsLayersHtPathFilamentAndTime) {
   EXPECT_TRUE(run::summary_lines(nlohmann::json::object()).empty());
 }
 
+// Patches narrower than a bead are warned of where they add up to a bead's footprint (path's
+// "warn"), with the figures path.narrow_patches holds.
+TEST(RunSummary, WarnsOfPatchesNarrowerThanABead) {
+  auto report = nlohmann::json::parse(R"({"path": {"length_mm": 5968, "points": 20195, "passes": 11,
+    "narrow_patches": {"count": 29, "area_mm2": 539.89, "warn": true,
+                       "largest": {"layer": 13, "patch": 13, "area_mm2": 19.1, "width_mm": 0.58, "position_mm": [11.7, -0.2, 7.0]}}}})");
+  auto lines = run::summary_lines(report);
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[1], "warning: 29 layer patches narrower than one bead are not printed (539.9 mm²; the largest 19.1 mm² at "
+                      "layer 13): path.narrow_patches in report.json");
+  report["path"]["narrow_patches"]["warn"] = false;  // a crest smaller than s_d²
+  EXPECT_EQ(run::summary_lines(report).size(), 1u);
+}
+
 // The summary says plainly when curved layers are no better than planar ones, and gives the
 // verifier's figures and verdict.
 TEST(RunSummary, WarnsWhenCurvedIsNoBetterThanPlanarAndGivesTheVerdict) {

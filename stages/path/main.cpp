@@ -148,6 +148,35 @@ nlohmann::json report(const std::vector<path::PatchStatistics>& st, const path::
   return j;
 }
 
+// The patches narrower than one bead (no ring, so not printed): report.json's
+// path.narrow_patches, and the warning line (empty when there are none).
+std::string narrow_report(const std::vector<path::PatchStatistics>& st, const slice::SliceLayers& layers,
+                          const std::vector<std::size_t>& by_order, double step_over, nlohmann::json& j) {
+  std::size_t count = 0, largest = 0;
+  double area = 0;
+  for (std::size_t k = 0; k < st.size(); ++k) {
+    if (!st[k].narrow) continue;
+    if (count == 0 || st[k].area > st[largest].area) largest = k;
+    ++count;
+    area += st[k].area;
+  }
+  nlohmann::json n = {{"count", count}, {"area_mm2", area}, {"warn", area >= step_over * step_over}};
+  if (count == 0) {
+    j["path"]["narrow_patches"] = n;
+    return {};
+  }
+  const path::PatchStatistics& l = st[largest];
+  const std::size_t i = by_order[largest];
+  n["largest"] = {{"layer", layers.order[i]}, {"patch", i}, {"area_mm2", l.area}, {"width_mm", l.width},
+                  {"position_mm", {l.widest.x(), l.widest.y(), l.widest.z()}}};
+  j["path"]["narrow_patches"] = n;
+  return std::to_string(count) + " layer patches narrower than one bead (process.step_over_mm = " +
+         std::to_string(step_over) + ") are not printed, " + std::to_string(area) + " mm² in all; the largest: layer " +
+         std::to_string(layers.order[i]) + ", patch " + std::to_string(i) + ", " + std::to_string(l.area) + " mm², " +
+         std::to_string(l.width) + " mm wide at (" + std::to_string(l.widest.x()) + ", " + std::to_string(l.widest.y()) +
+         ", " + std::to_string(l.widest.z()) + ")";
+}
+
 void run(const StageContext& ctx) {
   const slice::SliceLayers layers = slice::read_slice_layers(ctx.inputs.at(0));
   const machine::Machine m = machine::machine_from(ctx.also.at(machine::kMachineSection));
@@ -199,9 +228,14 @@ void run(const StageContext& ctx) {
     for (auto& p : passes) tp.passes.push_back(std::move(p));
   nlohmann::json j = report(stats, tp);
   const std::string unresolved = clearance_report(stats, clearance, m.accept_collisions, j);
+  const std::string narrow = narrow_report(stats, layers, by_order, o.step_over, j);
   log_line(std::to_string(tp.passes.size()) + " passes, " + std::to_string(j["path"]["strokes"].get<std::size_t>()) +
            " strokes, " + std::to_string(j["path"]["points"].get<std::size_t>()) + " points, " +
            std::to_string(static_cast<long>(j["path"]["length_mm"].get<double>())) + " mm");
+  // Crests smaller than one bead's square footprint (s_d²) are below what a bead resolves: in
+  // report.json, not warned of.
+  if (j["path"]["narrow_patches"]["warn"].get<bool>())
+    log_line("warning: " + narrow);
   path::write_path(ctx.output, tp, j.dump(), ctx.provenance());
   if (unresolved.empty()) return;
   if (m.accept_collisions) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "error.h"
+#include "mesh_geometry.h"
 #include "orientation.h"
 
 namespace isolayer::path {
@@ -144,6 +145,14 @@ std::vector<Pass> plan_patch(const LayerPatchView& patch, const Vec3& start, con
   const Eigen::VectorXd distance = boundary_distance(mesh, *patch.on_boundary, o.geodesics);
   const std::vector<Ring> ring_list = rings(mesh, distance, offset, {o.step_over, o.geodesics});
   st.rings = ring_list.size();
+  st.area = face_areas(mesh).sum();
+  if (ring_list.empty()) {
+    Eigen::Index widest = 0;
+    st.width = 2 * distance.maxCoeff(&widest);
+    st.widest = mesh.V.row(widest).transpose();
+    st.narrow = true;
+    return {};
+  }
   check_coverage(patch, ring_list, o.step_over, st);
   const std::vector<RawStroke> raw = order_rings(ring_list, start, o.order);
 

@@ -52,6 +52,12 @@ struct PatchStatistics {
   double max_turn_raw = 0, max_turn_smoothed = 0;  // radians between consecutive axes
   double length = 0;
   double ring_gap = 0;                  // mm: the farthest a vertex lies from every ring and the boundary (ring_coverage)
+  // A patch with no ring: nowhere s_d/2 from its boundary, so no bead of width s_d fits inside
+  // it (a wall or a crest narrower than a bead). It is not printed, and said so.
+  bool narrow = false;
+  double area = 0;                      // mm², the patch's
+  double width = 0;                     // mm: twice its largest in-layer distance from the boundary
+  Eigen::Vector3d widest = Eigen::Vector3d::Zero();  // where that distance is largest
   ClearanceFigures clearance;           // empty where the patch had no HeadClearance
 };
 
@@ -62,6 +68,7 @@ struct PatchStatistics {
 // @throw InputError naming the layer, patch, pass, stroke, point and angles where an axis
 // cannot be brought within the tilt limit and the HT cone about q' -> q at once (the machine
 // could not print the point; post would find out only after the whole plan is made).
+// A patch narrower than one bead (no ring) gives no pass: statistics->narrow says so.
 // @throw InputError naming the layer, patch and position where the rings leave a hole: a
 // vertex farther than 1.5 s_d from every ring and the boundary (ring_coverage.h), which a wrong
 // in-layer distance would cause; the layer is not printed with the hole.

@@ -77,9 +77,16 @@ std::vector<std::string> summary_lines(const nlohmann::json& r) {
                            ? std::string()
                            : std::string("; slice.layers=volume may do better")));
   }
-  if (const auto& p = at(r, "path"); p.is_object())
+  if (const auto& p = at(r, "path"); p.is_object()) {
     lines.push_back("path: " + number(p.value("length_mm", 0.0), 0) + " mm, " + p.value("points", nlohmann::json(0)).dump() +
                     " points, " + p.value("passes", nlohmann::json(0)).dump() + " passes");
+    // Warned of where they add up to a bead's square footprint (s_d², path's own rule).
+    if (const auto& n = at(p, "narrow_patches"); n.is_object() && n.value("warn", false))
+      lines.push_back("warning: " + n["count"].dump() + " layer patches narrower than one bead are not printed (" +
+                      number(n.value("area_mm2", 0.0), 1) + " mm²; the largest " +
+                      number(at(n, "largest/area_mm2").is_number() ? at(n, "largest/area_mm2").get<double>() : 0.0, 1) +
+                      " mm² at layer " + at(n, "largest/layer").dump() + "): path.narrow_patches in report.json");
+  }
   if (const auto& g = at(r, "gcode"); g.is_object()) {
     lines.push_back("filament: " + number(g.value("filament_mm", 0.0) / 1000, 2) + " m (" +
                     number(g.value("extruded_volume_mm3", 0.0) / 1000, 1) + " cm³); estimated print time " +
