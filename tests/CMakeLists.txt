@@ -47,6 +47,7 @@ isolayer_test(test_fill_flatten SOURCES test_fill_flatten.cpp LIBS isolayer_cont
 isolayer_test(test_layers SOURCES test_layers.cpp LIBS isolayer_contours isolayer_field isolayer_fill_io isolayer_harmonic_io nlohmann_json::nlohmann_json)
 isolayer_test(test_printed_part SOURCES test_printed_part.cpp LIBS isolayer_printed_part isolayer_meshio)
 isolayer_test(test_slice SOURCES test_slice.cpp LIBS isolayer_slice_decomposition isolayer_meshio isolayer_test_csg nlohmann_json::nlohmann_json)
+isolayer_test(test_flat_levels SOURCES test_flat_levels.cpp LIBS isolayer_slice_decomposition)
 isolayer_test(test_volume_field SOURCES test_volume_field.cpp LIBS isolayer_slice_decomposition isolayer_meshio isolayer_test_csg)
 isolayer_test(test_post SOURCES test_post.cpp LIBS isolayer_post_io isolayer_runner nlohmann_json::nlohmann_json)
 isolayer_test(test_path SOURCES test_path.cpp LIBS isolayer_path_io isolayer_printed_part)

@@ -151,8 +151,11 @@ TEST(VolumeField, DecompositionOfACylinderIsEvenLayersAtTheInterval) {
   ASSERT_EQ(d.levels.size(), 20u);  // 10 mm in τ0 = 0.5 steps
   EXPECT_EQ(d.intersections, 0u);
   for (const auto& l : d.levels) EXPECT_EQ(l.rectifications, 0);
+  // The last level lies a hair (0.015 mm) below the top, and the 20 levels evenly up to it.
+  const double interval = d.levels.back().delta / 20;
+  EXPECT_NEAR(interval, 0.5, 1e-3);
   for (const auto& p : d.patches) {
-    // Flat, oriented up, 0.5 thick (the last one a hair below the top), out to the wall. The
+    // Flat, oriented up, evenly thick, out to the wall. The
     // lowest levels bent by up to 0.13 mm at the wall while the field outside the part was
     // extrapolated node from node (its errors compounding); continued along the inside
     // gradient it is exact for u = z. The last level, 0.015 mm below the top, ends 0.1 mm
@@ -160,8 +163,8 @@ TEST(VolumeField, DecompositionOfACylinderIsEvenLayersAtTheInterval) {
     const bool last = p.delta > 9.9;
     EXPECT_LT(p.mesh.V.col(2).maxCoeff() - p.mesh.V.col(2).minCoeff(), 1e-3) << "level " << p.delta;
     EXPECT_GT(face_normals(p.mesh).col(2).minCoeff(), 0.9999);
-    EXPECT_NEAR(p.thickness.minCoeff(), last ? 0.485 : 0.5, 1e-3);
-    EXPECT_NEAR(p.thickness.maxCoeff(), last ? 0.485 : 0.5, 1e-3);
+    EXPECT_NEAR(p.thickness.minCoeff(), interval, 1e-3);
+    EXPECT_NEAR(p.thickness.maxCoeff(), interval, 1e-3);
     EXPECT_NEAR(p.mesh.V.leftCols(2).rowwise().norm().maxCoeff(), 8.0, last ? 0.12 : 0.01);
   }
 }

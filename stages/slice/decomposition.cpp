@@ -457,16 +457,22 @@ Decomposition decompose_volume(const field::FieldResult& field, const harmonic::
   for (Eigen::Index v = 0; v < at_vertex.size(); ++v)
     if (std::isfinite(at_vertex(v))) top = std::max(top, at_vertex(v));
   d.volume = {vf.h, top, vf.inside_nodes, vf.seed_nodes, vf.unreached_nodes};
-  // The last level lies a hair below the top, so that a flat top's level set is not cut
-  // away with the part's surface.
-  const double last = top - 0.05 * vf.h;
-  const double step = top / std::max(1.0, std::round(top / o.choice.target_thickness));
+  // The last level lies a hair below the top, and so does a level on each flat face (flat_levels.h),
+  // so that a flat top's level set is not cut away with the part's surface.
+  const double hair = 0.05 * vf.h;
+  const double last = top - hair;
+  std::vector<FlatLevel> flats = flat_levels(field.mesh, at_vertex, o.flat_levels);
+  for (FlatLevel& f : flats) f.value -= hair;
+  const std::vector<double> stops = level_stops(flats, last, o.tau_min);
+  d.flat_levels = stops.size() - 1;
   PrintedPart printed(o.grid);
   add_base(printed, field);
   Progress progress("volume layers", static_cast<long>(top * 1000));
   double delta = 0;
   while (last - delta >= o.tau_min) {
-    double interval = std::min(step, last - delta);
+    // Eq. 10 with |∇u| = 1: the gap to the next stop in round(gap / τ0) equal intervals.
+    const double stop = *std::find_if(stops.begin(), stops.end(), [&](double s) { return s - delta >= o.tau_min; });
+    double interval = (stop - delta) / std::max(1.0, std::round((stop - delta) / o.choice.target_thickness));
     LevelRecord record;
     std::vector<LayerPatch> patches;
     bool gave_up = false;
@@ -481,7 +487,7 @@ Decomposition decompose_volume(const field::FieldResult& field, const harmonic::
       // first-order field bunches its levels, by a reflex edge), and a thicker level would
       // leave the rest of the part to sub-layer passes; what stays thin is left to the next.
       const double factor = record.min_thickness > o.tau_min / 4 ? o.tau_min / record.min_thickness : 4.0;
-      const double proposed = std::min({interval * factor, o.tau_max, last - delta});
+      const double proposed = std::min({interval * factor, o.tau_max, stop - delta});
       if (attempt == o.max_rectifications || !(proposed > interval)) {
         gave_up = true;
         break;

@@ -10,6 +10,7 @@
 #include "contours.h"
 #include "field.h"
 #include "fill.h"
+#include "flat_levels.h"
 #include "printed_part.h"
 #include "volume_field.h"
 
@@ -23,6 +24,7 @@ enum class LayerMethod { Surface, Volume };
 struct DecompositionOptions {
   LayerMethod method = LayerMethod::Surface;
   VolumeFieldOptions volume;  // LayerMethod::Volume
+  FlatLevelOptions flat_levels;  // LayerMethod::Volume: a level on each flat top (flat_levels.h)
   contours::LevelChoiceOptions choice;  // Eq. 10
   fill::FillOptions fill;
   double tau_min = 0.3;   // τ_l
@@ -84,6 +86,7 @@ struct Decomposition {
     double voxel = 0, top = 0;
     std::size_t inside_nodes = 0, seed_nodes = 0, unreached_nodes = 0;
   } volume;
+  std::size_t flat_levels = 0;  // LayerMethod::Volume: levels placed on flat faces of the part (flat_levels.h)
 };
 
 // @param field the part, δ* and its base (mm); LayerMethod::Volume uses the part and its base only

@@ -76,7 +76,9 @@ void run(const StageContext& ctx) {
   for (const auto& l : curved.levels) rectified += l.rectifications;
   log_line(std::string(curved.method == slice::LayerMethod::Volume ? "volume" : "surface") + " field: " +
            std::to_string(curved.levels.size()) + " layers (" + std::to_string(curved.patches.size()) + " patches), " +
-           std::to_string(rectified) + " Eq. 11 rebuilds, " + std::to_string(curved.intersections) + " intersections");
+           std::to_string(rectified) + " Eq. 11 rebuilds, " + std::to_string(curved.intersections) + " intersections" +
+           (curved.method == slice::LayerMethod::Volume ? ", " + std::to_string(curved.flat_levels) + " levels on flat faces"
+                                                        : std::string()));
   slice::write_slice(ctx.output, curved, planar, ctx.process.number("ht_threshold"), ctx.provenance());
 }
 
