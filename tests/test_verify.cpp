@@ -60,8 +60,8 @@ struct PlanBuilder {
   }
   // Concentric rings filling a disk of radius `radius` about (cx, cy) at tip height z.
   void disk(double radius, double z, double tau, double cx = 0, double cy = 0,
-            const Eigen::Vector3d& axis = Eigen::Vector3d::UnitZ()) {
-    for (double r = radius - 0.5 * kWidth; r > 0; r -= kWidth) {
+            const Eigen::Vector3d& axis = Eigen::Vector3d::UnitZ(), double hole = 0) {
+    for (double r = radius - 0.5 * kWidth; r > hole; r -= kWidth) {
       const int n = std::max(6, static_cast<int>(std::ceil(2 * kPi * r / 0.4)));
       travel({cx + r, cy, z}, axis);
       for (int i = 1; i <= n; ++i) print({cx + r * std::cos(2 * kPi * i / n), cy + r * std::sin(2 * kPi * i / n), z}, tau, axis);
@@ -129,6 +129,27 @@ TEST(Verify, MissingLayerFailsWithTheLayerAboveNamed) {
   // (block order 8, the tenth layer) is the one without support.
   bool named = false;
   for (const auto& f : r.failures) named = named || (f.find("unsupported") != std::string::npos && f.find("layer 8 ") != std::string::npos);
+  EXPECT_TRUE(named) << r.failures.back();
+}
+
+// A hole in one layer is within the coverage's reach of the layers about it (coverage stays
+// near 100 %), but the layer above has nothing below it across the hole: the support test finds
+// it (the bunny's holed volume layers were found so), with the layer above named.
+TEST(Verify, HoleInOneLayerIsFoundByTheSupportOfTheLayerAbove) {
+  const TriangleMesh part = test::cylinder(10, 10, 256, 4);
+  PlanBuilder b;
+  for (int k = 0; k < 20; ++k) {
+    b.layer((k + 1) * kLayer);
+    b.disk(10, (k + 1) * kLayer, kLayer, 0, 0, Eigen::Vector3d::UnitZ(), k == 8 ? 3.0 : 0.0);  // layer 8: rings r >= 3.5 only
+  }
+  const VerifyResult r = verify_plan(b.moves, part, options());
+  EXPECT_GE(r.coverage, 0.97);  // invisible to coverage
+  // Layer 9's beads over the hole (r < 3) are held only where Eq. 1's cone reaches the hole's
+  // edge: HT·τ = 0.75 mm out from the edge at 48.2°, i.e. 0.56 mm in, so about π (3 - 0.56)².
+  EXPECT_NEAR(r.unsupported_area, kPi * std::pow(3 - 0.56, 2), 0.25 * kPi * std::pow(3 - 0.56, 2));
+  ASSERT_FALSE(r.passed());
+  bool named = false;
+  for (const auto& f : r.failures) named = named || (f.find("unsupported") != std::string::npos && f.find("layer 9 ") != std::string::npos);
   EXPECT_TRUE(named) << r.failures.back();
 }
 
