@@ -4,7 +4,7 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/version.h @ONLY)
 # the stage command line, and the mesh kernels on Eigen.
 add_library(isolayer_common STATIC
   embedded.cpp hash.cpp log.cpp h5file.cpp schema.cpp params.cpp process_params.cpp
-  provenance.cpp stage_cli.cpp folder_lock.cpp mesh_geometry.cpp cotmatrix.cpp intrinsic_delaunay.cpp heat_geodesics.cpp pca.cpp
+  provenance.cpp stage_cli.cpp folder_lock.cpp mesh_geometry.cpp midpoint_subdivision.cpp cotmatrix.cpp intrinsic_delaunay.cpp heat_geodesics.cpp pca.cpp
   xdmf.cpp text_file.cpp machine/printhead.cpp machine/machine.cpp)
 target_include_directories(isolayer_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/machine ${CMAKE_CURRENT_BINARY_DIR}
   PRIVATE ${HDF5_INCLUDE_DIRS})

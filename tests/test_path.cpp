@@ -79,23 +79,51 @@ TEST(Path, FlatDiskGivesConcentricCirclesAtTheStepOver) {
   EXPECT_DOUBLE_EQ(st.thickness_in_bounds, double(st.points));
 }
 
-// A patch nowhere s_d/2 from its boundary takes no bead of width s_d: no pass, and the
-// statistics say so with its area and width (path.narrow_patches in report.json), where it was
-// dropped without a word. Just wider, it gets its one ring.
-TEST(Path, PatchNarrowerThanABeadIsReportedNotPrinted) {
+// Thin walls (PathOptions::thin_walls): a patch under two beads wide gets one ring at half its
+// largest distance from the boundary, its flow for the bead width area / ring length; under half
+// a bead wide it takes none and the statistics say so with its area and width
+// (path.narrow_patches in report.json), where it was dropped without a word. Off, a patch
+// nowhere s_d/2 from its boundary gets nothing (the paper's rings); at two beads wide, the
+// paper's ring at s_d/2.
+TEST(Path, ThinWallsGetOneRingAtHalfTheirWidthAndNarrowerPatchesAreReported) {
   path::PathOptions o;  // s_d = 1 mm
-  const Layer narrow = disk_layer(0.35, 12, 1.0, [](const Vec3& p) { return Vec3(p.x(), p.y(), 0.5); });
+  const auto flat = [](const Vec3& p) { return Vec3(p.x(), p.y(), 0.5); };
   path::PatchStatistics st;
+
+  const Layer narrow = disk_layer(0.2, 8, 1.0, flat);
   EXPECT_TRUE(path::plan_patch(view(narrow), Vec3(100, 0, 1), o, &st).empty());
   EXPECT_TRUE(st.narrow);
   EXPECT_EQ(st.rings, 0u);
-  EXPECT_NEAR(st.area, M_PI * 0.35 * 0.35, 0.02 * M_PI * 0.35 * 0.35);
-  EXPECT_NEAR(st.width, 0.7, 0.07);
-  EXPECT_LT(radius(st.widest), 0.1);  // the widest point is the centre
+  EXPECT_NEAR(st.area, M_PI * 0.2 * 0.2, 0.02 * M_PI * 0.2 * 0.2);
+  EXPECT_NEAR(st.width, 0.4, 0.04);
+  EXPECT_LT(radius(st.widest), 0.05);  // the widest point is the centre
 
-  const Layer wide = disk_layer(0.65, 20, 1.0, [](const Vec3& p) { return Vec3(p.x(), p.y(), 0.5); });
-  EXPECT_EQ(path::plan_patch(view(wide), Vec3(100, 0, 1), o, &st).size(), 1u);
+  const Layer thin = disk_layer(0.35, 12, 1.0, flat);
+  const auto passes = path::plan_patch(view(thin), Vec3(100, 0, 1), o, &st);
+  ASSERT_EQ(passes.size(), 1u);
+  EXPECT_TRUE(st.thin_wall);
   EXPECT_FALSE(st.narrow);
+  EXPECT_EQ(st.rings, 1u);
+  // The ring at r = 0.35 - 0.175; its bead as wide as area / length = r_disk / 2 · 2 = 0.35 mm.
+  EXPECT_NEAR(passes[0].bead_width, 0.35, 0.02);
+  double deposited = 0;
+  for (const auto& s : passes[0].strokes)
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (!s.linked[i]) EXPECT_NEAR(radius(s.positions[i]), 0.175, 0.02);
+      deposited += s.extrusion[i] * M_PI * std::pow(o.filament_diameter / 2, 2);
+    }
+  EXPECT_NEAR(deposited, M_PI * 0.35 * 0.35 * 0.5, 0.05 * M_PI * 0.35 * 0.35 * 0.5);  // the disk's area times τ
+
+  o.thin_walls = false;
+  EXPECT_TRUE(path::plan_patch(view(thin), Vec3(100, 0, 1), o, &st).empty());
+  EXPECT_TRUE(st.narrow);
+
+  o.thin_walls = true;
+  const Layer wide = disk_layer(1.3, 40, 1.0, flat);
+  const auto wide_passes = path::plan_patch(view(wide), Vec3(100, 0, 1), o, &st);
+  ASSERT_EQ(wide_passes.size(), 1u);
+  EXPECT_FALSE(st.thin_wall);
+  EXPECT_EQ(wide_passes[0].bead_width, 0.0);  // s_d
   EXPECT_EQ(st.rings, 1u);
 }
 

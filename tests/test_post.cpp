@@ -273,6 +273,25 @@ TEST(GStar, OneLayerDiskParsedBackEqualsTheToolpath) {
   EXPECT_NEAR(plan.stats.filament_mm, e, 1e-9);
 }
 
+// A thin-wall pass's bead width (path's Pass::bead_width) goes into a ;WIDTH: line after its
+// ;LAYER: line and back; passes at s_d write none. A ;WIDTH: line elsewhere is refused.
+TEST(GStar, ThinWallWidthRoundTripsThroughItsWidthLine) {
+  path::Toolpath tp;
+  tp.passes.push_back(disk_pass(8, 0.5, 0));
+  tp.passes.push_back(disk_pass(8, 1.0, 0));
+  tp.passes[1].order = 1, tp.passes[1].patch = 1, tp.passes[1].bead_width = 0.4375;
+  const MovePlan plan = plan_moves(tp, {rectangle(-9, 9, -9, 9, 0.5), rectangle(-9, 9, -9, 9, 1.0)}, TravelOptions{});
+  const std::string text = write_gstar(plan.moves, GStarSetup{});
+  EXPECT_NE(text.find("\n;LAYER:1 DELTA:1.0000 PATCH:1 PASS:1/1\n;WIDTH:0.4375\n"), std::string::npos);
+  EXPECT_EQ(text.find(";WIDTH:", text.find(";WIDTH:") + 1), std::string::npos);  // one
+  std::vector<double> widths;
+  for (const Move& m : parse_gstar(text, "print.gcode"))
+    if (m.kind == Move::Kind::Layer) widths.push_back(m.layer.width);
+  EXPECT_EQ(widths, (std::vector<double>{0.0, 0.4375}));
+  for (const char* bad : {";WIDTH:0.5\n;LAYER:0 DELTA:0.5 PATCH:0 PASS:1/1\n", ";LAYER:0 DELTA:0.5 PATCH:0 PASS:1/1\n;WIDTH:-1\n"})
+    EXPECT_THROW(parse_gstar(bad, "bad.gcode"), InputError) << bad;
+}
+
 TEST(GStar, BadLinesNameTheFileAndLine) {
   try {
     parse_gstar(";LAYER:0 DELTA:0.5 PATCH:0 PASS:1/1\nG1 X1 Y2 Zx I0 J0 K0 E1 F100\n", "bad.gcode");

@@ -41,6 +41,9 @@ std::vector<ParamSpec> path_params() {
                  "choose each axis for head clearance: where the machine's printhead ([machine]) would meet material "
                  "printed before the layer patch or the plate, the nearest axis inside the HT cone about q' -> q that keeps it clear"),
       integer_param("axis_candidates", 60, 1, 100000, "supported axes tried per point whose head is not clear"),
+      bool_param("thin_walls", true,
+                 "a layer patch narrower than two beads (but half a bead or more) is printed by one ring at half its width, "
+                 "its flow matched to the patch's area; false: the paper's rings at s_d/2, 3 s_d/2, ... only"),
   };
 }
 
@@ -55,6 +58,7 @@ path::PathOptions options_from(const StageContext& ctx, const machine::Machine& 
   o.order.link_max = ctx.params.optional_number("link_max_mm").value_or(2 * o.step_over);
   o.order.seam_shift = ctx.params.optional_number("seam_shift_mm").value_or(o.step_over);
   o.geodesics.time_factor = ctx.params.number("heat_time_factor");
+  o.thin_walls = ctx.params.boolean("thin_walls");
   const auto max_tilt = ctx.params.optional_number("max_tilt_deg");
   o.axis_cone.max_tilt = max_tilt ? *max_tilt * M_PI / 180 : m.table.max_tilt();
   o.axis_cone.max_off_support = std::acos(std::min(1.0, 1 / ctx.process.number("ht_threshold")));  // HT <= 1: along q' -> q only
@@ -118,7 +122,9 @@ std::string clearance_report(const std::vector<path::PatchStatistics>& st, bool 
 
 nlohmann::json report(const std::vector<path::PatchStatistics>& st, const path::Toolpath& tp) {
   path::PatchStatistics t;
+  std::size_t thin_walls = 0;
   for (const auto& s : st) {
+    thin_walls += s.thin_wall;
     t.points += s.points, t.strokes += s.strokes, t.links += s.links, t.rings += s.rings;
     t.thickness_in_bounds += s.thickness_in_bounds, t.degenerate_axes += s.degenerate_axes, t.length += s.length;
     t.steered_axes += s.steered_axes;
@@ -143,6 +149,7 @@ nlohmann::json report(const std::vector<path::PatchStatistics>& st, const path::
                {"degenerate_axes", t.degenerate_axes},
                {"steered_axes", t.steered_axes},
                {"max_ring_gap_mm", t.ring_gap},
+               {"thin_wall_patches", thin_walls},
                {"max_tilt_deg", t.max_tilt * deg},
                {"max_axis_turn_deg", {{"raw", t.max_turn_raw * deg}, {"smoothed", t.max_turn_smoothed * deg}}}};
   return j;

@@ -7,6 +7,7 @@
 
 #include "error.h"
 #include "mesh_geometry.h"
+#include "midpoint_subdivision.h"
 #include "orientation.h"
 
 namespace isolayer::path {
@@ -119,16 +120,32 @@ void steer_axes(Stroke& s, const std::vector<Vec3>& raw_axes, const Pass& pass, 
   }
 }
 
+// A layer patch with what the rings are made from: the offset q - q' per vertex, the boundary
+// flags and the distance from the boundary.
+struct PatchGeometry {
+  TriangleMesh mesh;
+  Points3 offset;
+  std::vector<bool> on_boundary;
+  Eigen::VectorXd distance;
+};
+
+PatchGeometry subdivided(const PatchGeometry& g, const HeatGeodesicsOptions& geodesics) {
+  const Subdivision s = midpoint_subdivision(g.mesh);
+  PatchGeometry out{s.mesh, s.interpolate(g.offset), boundary_vertices(s.mesh), {}};
+  out.distance = boundary_distance(out.mesh, out.on_boundary, geodesics);
+  return out;
+}
+
 }  // namespace
 
-void assign_extrusion(Stroke& s, double step_over, double filament_diameter) {
+void assign_extrusion(Stroke& s, double bead_width, double filament_diameter) {
   const double r = filament_diameter / 2;
   const double per_mm3 = 1.0 / (M_PI * r * r);
   s.extrusion.assign(s.size(), 0.0);
   for (std::size_t i = 1; i < s.size(); ++i) {
     const double ds = (s.positions[i] - s.positions[i - 1]).norm();
     const double tau = 0.5 * (s.thickness[i] + s.thickness[i - 1]);
-    s.extrusion[i] = step_over * tau * ds * per_mm3;  // Eq. 12
+    s.extrusion[i] = bead_width * tau * ds * per_mm3;  // Eq. 12
   }
 }
 
@@ -137,23 +154,46 @@ std::vector<Pass> plan_patch(const LayerPatchView& patch, const Vec3& start, con
   PatchStatistics local;
   PatchStatistics& st = statistics ? *statistics : local;
   st = PatchStatistics{};
-  const TriangleMesh& mesh = *patch.mesh;
-  if (patch.support->rows() != mesh.V.rows() || patch.on_boundary->size() != std::size_t(mesh.V.rows()))
+  if (patch.support->rows() != patch.mesh->V.rows() || patch.on_boundary->size() != std::size_t(patch.mesh->V.rows()))
     throw std::invalid_argument("plan_patch: patch " + std::to_string(patch.index) +
                                 ": per-vertex data does not match the mesh");
-  const Points3 offset = mesh.V - *patch.support;
-  const Eigen::VectorXd distance = boundary_distance(mesh, *patch.on_boundary, o.geodesics);
-  const std::vector<Ring> ring_list = rings(mesh, distance, offset, {o.step_over, o.geodesics});
-  st.rings = ring_list.size();
+  PatchGeometry g{*patch.mesh, patch.mesh->V - *patch.support, *patch.on_boundary, {}};
+  g.distance = boundary_distance(g.mesh, g.on_boundary, o.geodesics);
+  // A patch under two beads wide is meshed about one triangle across (the layer edge is s_d):
+  // its distance from the boundary has hardly an interior vertex to rise at, and its level sets
+  // break into islands (tests/data/remesh/thin_wall.off's 1 mm wall: a ring in 10-20 pieces
+  // per layer). Two midpoint subdivisions give it four rows across.
+  if (o.thin_walls && g.distance.maxCoeff() < o.step_over)
+    for (int i = 0; i < 2; ++i) g = subdivided(g, o.geodesics);
+  const TriangleMesh& mesh = g.mesh;
+  const Points3& offset = g.offset;
+  const Eigen::VectorXd& distance = g.distance;
+  LayerPatchView fine = patch;
+  fine.mesh = &g.mesh;
+  fine.on_boundary = &g.on_boundary;
+  Eigen::Index widest = 0;
+  const double half_width = distance.maxCoeff(&widest);
+  st.width = 2 * half_width;
+  st.widest = mesh.V.row(widest).transpose();
   st.area = face_areas(mesh).sum();
+  RingOptions ring_options{o.step_over, o.geodesics};
+  st.thin_wall = o.thin_walls && half_width < o.step_over && half_width >= 0.25 * o.step_over;
+  if (st.thin_wall) ring_options.first = 0.5 * half_width;
+  const std::vector<Ring> ring_list = rings(mesh, distance, offset, ring_options);
+  st.rings = ring_list.size();
   if (ring_list.empty()) {
-    Eigen::Index widest = 0;
-    st.width = 2 * distance.maxCoeff(&widest);
-    st.widest = mesh.V.row(widest).transpose();
     st.narrow = true;
+    st.thin_wall = false;
     return {};
   }
-  check_coverage(patch, ring_list, o.step_over, st);
+  st.bead_width = o.step_over;
+  if (st.thin_wall) {
+    double length = 0;
+    for (const Ring& r : ring_list)
+      for (std::size_t i = 0; i < r.points.size(); ++i) length += (r.points[(i + 1) % r.points.size()] - r.points[i]).norm();
+    st.bead_width = std::min(o.step_over, st.area / length);
+  }
+  check_coverage(fine, ring_list, o.step_over, st);
   const std::vector<RawStroke> raw = order_rings(ring_list, start, o.order);
 
   std::vector<std::vector<PointPlan>> planned;
@@ -172,6 +212,7 @@ std::vector<Pass> plan_patch(const LayerPatchView& patch, const Vec3& start, con
     pass.patch = patch.index;
     pass.pass = j;
     pass.pass_count = n;
+    if (st.thin_wall) pass.bead_width = st.bead_width;
     for (const auto& points : planned) add_pass_strokes(points, j, n, pass);
     for (std::size_t si = 0; si < pass.strokes.size(); ++si) {
       Stroke& s = pass.strokes[si];
@@ -184,7 +225,7 @@ std::vector<Pass> plan_patch(const LayerPatchView& patch, const Vec3& start, con
                           st.clearance);
       for (const Vec3& a : s.axes) st.max_tilt = std::max(st.max_tilt, angle_between(a, Vec3::UnitZ()));
       st.max_turn_smoothed = std::max(st.max_turn_smoothed, max_turn_angle(s.axes));
-      assign_extrusion(s, o.step_over, o.filament_diameter);
+      assign_extrusion(s, st.bead_width, o.filament_diameter);
       st.points += s.size();
       for (std::size_t i = 0; i < s.size(); ++i) {
         if (s.thickness[i] >= o.tau_min - 1e-9 && s.thickness[i] <= o.tau_max + 1e-9) ++st.thickness_in_bounds;

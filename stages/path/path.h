@@ -27,6 +27,13 @@ struct PathOptions {
   int axis_candidates = 60;         // supported axes tried per point whose head is not clear (besides q' -> q)
   RingOrderOptions order;
   HeatGeodesicsOptions geodesics{.intrinsic_delaunay = true};  // the in-layer distance (rings.h)
+  // Thin walls: a patch narrower than two beads (nowhere s_d from its boundary) but at least half
+  // a bead wide gets one ring, at half its largest distance from the boundary, its flow matched to
+  // the patch's area (bead width area / ring length, at most s_d) instead of the paper's ring at
+  // s_d/2, which a wall under one bead wide does not hold and which over-fills one under two
+  // beads wide (a 1.2 mm wall: its two sides 0.2 mm apart, 167 % of the material). Off: the
+  // paper's rings only.
+  bool thin_walls = true;
 };
 
 // One layer patch as the slice stage left it.
@@ -55,6 +62,8 @@ struct PatchStatistics {
   // A patch with no ring: nowhere s_d/2 from its boundary, so no bead of width s_d fits inside
   // it (a wall or a crest narrower than a bead). It is not printed, and said so.
   bool narrow = false;
+  bool thin_wall = false;               // printed by one ring at half its width (PathOptions::thin_walls)
+  double bead_width = 0;                // mm: the width its flow is computed for (s_d but on thin walls)
   double area = 0;                      // mm², the patch's
   double width = 0;                     // mm: twice its largest in-layer distance from the boundary
   Eigen::Vector3d widest = Eigen::Vector3d::Zero();  // where that distance is largest
@@ -68,14 +77,17 @@ struct PatchStatistics {
 // @throw InputError naming the layer, patch, pass, stroke, point and angles where an axis
 // cannot be brought within the tilt limit and the HT cone about q' -> q at once (the machine
 // could not print the point; post would find out only after the whole plan is made).
-// A patch narrower than one bead (no ring) gives no pass: statistics->narrow says so.
+// A patch narrower than one bead (no ring; with thin walls, narrower than half a bead) gives no
+// pass: statistics->narrow says so.
 // @throw InputError naming the layer, patch and position where the rings leave a hole: a
 // vertex farther than 1.5 s_d from every ring and the boundary (ring_coverage.h), which a wrong
 // in-layer distance would cause; the layer is not printed with the hole.
 std::vector<Pass> plan_patch(const LayerPatchView& patch, const Eigen::Vector3d& start, const PathOptions& options,
                              PatchStatistics* statistics = nullptr);
 
-// Eq. 12: the filament ΔE = s_d τ Δs / (π r_m²) of each segment, τ the mean of its ends'.
-void assign_extrusion(Stroke& stroke, double step_over, double filament_diameter);
+// Eq. 12: the filament ΔE = w τ Δs / (π r_m²) of each segment, τ the mean of its ends', w the
+// bead width (s_d; less on thin walls, PathOptions::thin_walls).
+// @param bead_width mm; @param filament_diameter mm (2 r_m)
+void assign_extrusion(Stroke& stroke, double bead_width, double filament_diameter);
 
 }  // namespace isolayer::path

@@ -24,7 +24,7 @@ std::vector<Ring> rings(const TriangleMesh& layer, const Eigen::VectorXd& distan
   std::vector<Ring> out;
   std::vector<int> previous_above;  // per vertex, the component above the previous level
   for (int k = 0;; ++k) {
-    const double level = (k + 0.5) * o.step_over;
+    const double level = (o.first >= 0 ? o.first : 0.5 * o.step_over) + k * o.step_over;
     if (!(distance.maxCoeff() > level)) break;
     contours::IsoContour c = contours::iso_contour(layer, edges, distance, normals, level);
     contours::assign_components(c, edges, distance);

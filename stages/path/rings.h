@@ -24,6 +24,7 @@ struct Ring {
 struct RingOptions {
   double step_over = 1.0;  // s_d, mm
   HeatGeodesicsOptions geodesics{.intrinsic_delaunay = true};
+  double first = -1;       // mm: ring k lies at first + k s_d from the boundary; negative: s_d/2 (the paper's)
 };
 
 // Geodesic distance from the boundary vertices (0 there), by the heat method on the intrinsic

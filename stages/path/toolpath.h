@@ -23,6 +23,7 @@ struct Pass {
   int patch = 0;       // the layer patch's index in slice.h5
   int pass = 1;        // j of n (1-based), Fig. 18
   int pass_count = 1;  // n
+  double bead_width = 0;  // mm: the bead width its flow is for (Eq. 12); 0: process.step_over_mm (thin walls: less)
   std::vector<Stroke> strokes;  // in print order; a travel joins consecutive strokes
 };
 

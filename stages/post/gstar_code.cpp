@@ -73,11 +73,13 @@ std::string layer_line(const LayerMark& l) {
          " PATCH:" + std::to_string(l.patch) + " PASS:" + std::to_string(l.pass) + "/" + std::to_string(l.pass_count);
 }
 
+std::string width_line(const LayerMark& l) { return l.width > 0 ? ";WIDTH:" + fixed(l.width, kPositionDecimals) : std::string(); }
+
 namespace {
 
 std::string move_line(const Move& m) {
   switch (m.kind) {
-    case Move::Kind::Layer: return layer_line(m.layer);
+    case Move::Kind::Layer: return layer_line(m.layer) + (m.layer.width > 0 ? "\n" + width_line(m.layer) : std::string());
     case Move::Kind::Travel: return "G0 " + pose_words(m);
     case Move::Kind::Print:
       return "G1 " + pose_words(m) + " E" + fixed(m.e, kExtrusionDecimals) + " F" + fixed(m.feed, kFeedDecimals);
@@ -217,6 +219,13 @@ std::vector<Move> parse_gstar(std::string_view text, const std::string& source) 
       m.layer = parse_layer(r);
       m.line = number;
       moves.push_back(m);
+      continue;
+    }
+    if (line.starts_with(";WIDTH:")) {
+      if (moves.empty() || moves.back().kind != Move::Kind::Layer) r.fail("a ;WIDTH: line must follow a ;LAYER: line");
+      const auto [end, ec] = std::from_chars(line.data() + 7, line.data() + line.size(), moves.back().layer.width);
+      if (ec != std::errc() || end != line.data() + line.size() || !(moves.back().layer.width > 0)) r.fail("bad WIDTH");
+      current.layer = moves.back().layer;
       continue;
     }
     // Motion in the start sequence (priming) and after the end marker is not part of the plan.

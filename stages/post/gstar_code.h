@@ -18,6 +18,7 @@ struct LayerMark {
   int patch = 0;       // layer patch index in slice.h5
   int pass = 1;        // j of n, Fig. 18
   int pass_count = 1;  // n
+  double width = 0;    // mm: the bead width the block's flow is for (a `;WIDTH:` line after it); 0: process.step_over_mm
 };
 
 struct Move {
@@ -61,6 +62,9 @@ std::string start_sequence(const GStarSetup& setup);
 std::string end_sequence(const GStarSetup& setup);
 // The `;LAYER:` line of a mark, shared by the machine files so that they can be read side by side.
 std::string layer_line(const LayerMark& layer);
+// `;WIDTH:<w>`, the line after a block's ;LAYER: line where its beads are narrower than
+// process.step_over_mm (thin walls); empty where width is 0.
+std::string width_line(const LayerMark& layer);
 
 // The fan command that follows `m` when the part cooling fan starts there (the first layer
 // mark of print position 1 or later); `fan_on` records that it has.

@@ -51,6 +51,7 @@ class Emitter {
     layer_ = l;
     index_ = 0;
     line(layer_line(l));
+    if (l.width > 0) line(width_line(l));
   }
 
   void retract(const Move& m) {

@@ -204,7 +204,7 @@ class Planner {
       mark.kind = Move::Kind::Layer;
       if (here_) mark.tip = here_->tip, mark.axis = here_->axis;
       mark.e = e_;
-      mark.layer = {pass->order, pass->delta, pass->patch, pass->pass, pass->pass_count};
+      mark.layer = {pass->order, pass->delta, pass->patch, pass->pass, pass->pass_count, pass->bead_width};
       layer_ = mark.layer;
       plan_.moves.push_back(mark);
       bool joined = false;

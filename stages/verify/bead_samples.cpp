@@ -79,8 +79,10 @@ PlanSamples sample_plan(const std::vector<post::Move>& moves, const SamplingOpti
         }
         if (have_pose && de > 0 && length > 0) {
           head_move(m, true);  // before its own samples: they are the bead it lays
-          // Eq. 12 backwards: the thickness that this filament over this length at width s_d makes.
-          const double thickness = volume_thickness(de * filament_area, o.bead_width, length);
+          // Eq. 12 backwards: the thickness that this filament over this length at width s_d (or
+          // the block's ;WIDTH:, thin walls) makes.
+          const double width = out.blocks.back().mark.width > 0 ? out.blocks.back().mark.width : o.bead_width;
+          const double thickness = volume_thickness(de * filament_area, width, length);
           const int n = std::max(1, static_cast<int>(std::ceil(length / o.spacing)));
           const Eigen::Vector3d direction = (m.tip - tip) / length;
           for (int s = 0; s < n; ++s) {
@@ -91,13 +93,14 @@ PlanSamples sample_plan(const std::vector<post::Move>& moves, const SamplingOpti
             b.along = orthogonal_direction(direction, b.axis);
             b.across = b.axis.cross(b.along);
             b.thickness = thickness;
+            b.width = width;
             b.length = length / n;
             b.block = block();
             out.beads.push_back(b);
             printed_to.push_back((printed_to.empty() ? 0 : printed_to.back()) + b.length);
             for (const Eigen::Vector3d& p : {b.tip, Eigen::Vector3d(b.tip - thickness * b.axis)}) {
-              out.lo = out.lo.cwiseMin(p - 0.5 * o.bead_width * Eigen::Vector3d::Ones());
-              out.hi = out.hi.cwiseMax(p + 0.5 * o.bead_width * Eigen::Vector3d::Ones());
+              out.lo = out.lo.cwiseMin(p - 0.5 * width * Eigen::Vector3d::Ones());
+              out.hi = out.hi.cwiseMax(p + 0.5 * width * Eigen::Vector3d::Ones());
             }
           }
         } else if (have_pose && (length > 0 || !m.axis.isApprox(axis))) {

@@ -37,6 +37,7 @@ struct BeadSample {
   Eigen::Vector3d along;   // unit, the path direction made orthogonal to the axis
   Eigen::Vector3d across;  // unit, axis × along
   double thickness = 0;    // τ, mm
+  double width = 0;        // across the path, mm: s_d, or its block's ;WIDTH:
   double length = 0;       // along the path, mm
   std::int32_t block = 0;
   Eigen::Vector3d centre() const { return tip - 0.5 * thickness * axis; }

@@ -23,12 +23,12 @@ constexpr double kHalfDiagonal = 0.8660254037844386;  // √3 / 2
 // Marks every voxel whose centre lies in a bead sample's box with the smallest print-order
 // index of the samples that hold it. Along the path the box reaches half a voxel beyond the
 // sample, so that consecutive samples on a curve leave no gap between them.
-std::vector<std::int32_t> rasterize_beads(const PlanSamples& plan, const GridFrame& frame, double width) {
+std::vector<std::int32_t> rasterize_beads(const PlanSamples& plan, const GridFrame& frame) {
   std::vector<std::int32_t> first(frame.size(), MinPyramid::kEmpty);
   for (std::size_t s = 0; s < plan.beads.size(); ++s) {
     const BeadSample& b = plan.beads[s];
     const Eigen::Vector3d c = b.centre();
-    const Eigen::Vector3d half(0.5 * b.length + 0.5 * frame.voxel, 0.5 * width, 0.5 * b.thickness);
+    const Eigen::Vector3d half(0.5 * b.length + 0.5 * frame.voxel, 0.5 * b.width, 0.5 * b.thickness);
     Eigen::Vector3d extent = Eigen::Vector3d::Zero();
     for (int a = 0; a < 3; ++a)
       extent[a] = half[0] * std::abs(b.along[a]) + half[1] * std::abs(b.across[a]) + half[2] * std::abs(b.axis[a]);
@@ -46,12 +46,12 @@ std::vector<std::int32_t> rasterize_beads(const PlanSamples& plan, const GridFra
   return first;
 }
 
-// Each bead sample's box: s_d across, τ along the axis below the tip, its length along the path.
-std::vector<BeadBox> bead_boxes(const PlanSamples& plan, double width) {
+// Each bead sample's box: its width across, τ along the axis below the tip, its length along the path.
+std::vector<BeadBox> bead_boxes(const PlanSamples& plan) {
   std::vector<BeadBox> boxes(plan.beads.size());
   for (std::size_t s = 0; s < plan.beads.size(); ++s) {
     const BeadSample& b = plan.beads[s];
-    boxes[s] = {b.centre(), b.along, b.across, b.axis, Eigen::Vector3d(0.5 * b.length, 0.5 * width, 0.5 * b.thickness)};
+    boxes[s] = {b.centre(), b.along, b.across, b.axis, Eigen::Vector3d(0.5 * b.length, 0.5 * b.width, 0.5 * b.thickness)};
   }
   return boxes;
 }
@@ -279,7 +279,7 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
   // The planar baseline first: its grid is freed before the plan's is made.
   if (o.planar_layer > 0)
     r.planar_unsupported_area = planar_unsupported_area(part, o.planar_cell, o.planar_layer, support, r.planar_layers);
-  const MinPyramid printed(frame, rasterize_beads(plan, frame, o.sampling.bead_width));
+  const MinPyramid printed(frame, rasterize_beads(plan, frame));
 
   {  // Coverage.
     std::vector<unsigned char> mask(frame.size());
@@ -295,8 +295,7 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
   }
 
   // Per bead sample: outside the part, and each edge's support against the earlier beads' boxes.
-  const double width = o.sampling.bead_width;
-  const BeadBoxIndex boxes(bead_boxes(plan, width), std::max(2 * o.sampling.spacing, width), o.max_voxels);
+  const BeadBoxIndex boxes(bead_boxes(plan), std::max(2 * o.sampling.spacing, o.sampling.bead_width), o.max_voxels);
   part::SurfaceTrees trees;
   trees.add(part, 0);
   std::vector<unsigned char> outside(plan.beads.size(), 0);
@@ -304,6 +303,7 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
   std::vector<Eigen::Vector3d> edge_at(2 * plan.beads.size());
   tbb::parallel_for(std::size_t(0), plan.beads.size(), [&](std::size_t s) {
     const BeadSample& b = plan.beads[s];
+    const double width = b.width;
     const Eigen::Vector3d c = b.centre();
     const Cell cell = frame.cell(c);
     if (!(frame.contains(cell) && interior[frame.index(cell[0], cell[1], cell[2])]))
