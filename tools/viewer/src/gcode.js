@@ -56,12 +56,16 @@ export function parseGstar(text) {
   const layers = [];  // distinct k in order of first appearance
   const layerOrdinal = new Map();
   let current = -1;  // ordinal of the layer open now (-1 before the first marker)
+  let width = params.step_over_mm;  // the bead width of the open block: s_d, or its ;WIDTH: line (thin walls)
   const prints = [], travels = [];
   for (const raw of lines) {
     const line = raw.trim();
     if (line.startsWith(";")) {
+      const w = /^;WIDTH:\s*([-+0-9.eE]+)/.exec(line);
+      if (w) width = Number(w[1]);
       const marker = layerMarker(line);
       if (marker) {
+        width = params.step_over_mm;
         if (!layerOrdinal.has(marker.k)) {
           layerOrdinal.set(marker.k, layers.length);
           layers.push({ k: marker.k, delta: marker.delta, markers: 0 });
@@ -94,7 +98,7 @@ export function parseGstar(text) {
       prints.push({
         from, to, layer: current, dE, ds,
         axis: axisFromRotationVector(state.I, state.J, state.K),
-        thickness: canThickness ? thicknessFromFeed(dE, ds, params.filament_diameter_mm, params.step_over_mm) : NaN,
+        thickness: canThickness ? thicknessFromFeed(dE, ds, params.filament_diameter_mm, width) : NaN,
       });
     } else if (ds > 0) {
       travels.push({ from, to, layer: current });
