@@ -199,9 +199,10 @@ TEST(Slice, TrimmingMoreThanTheShareIsAnErrorNamingTheLevel) {
 class SliceOnModels : public ::testing::TestWithParam<const char*> {};
 TEST_P(SliceOnModels, CurvedLayersBeatPlanarOnHt) {
   const auto out = test::temp_dir("slice") / "out";
-  // The claim is about the layers: the plan's verdict (verify) is accepted whatever it is.
+  // The claim is about the layers: the plan's verdicts (verify's, and the path's head clearance)
+  // are accepted whatever they are.
   const auto r = test::run_program("isolayer", {"run", test::model(GetParam()).string(), "-o", out.string(), "-q",
-                                                "--set", "verify.accept=true"});
+                                                "--set", "verify.accept=true", "--set", "machine.accept_collisions=true"});
   ASSERT_EQ(r.status, 0) << r.err;
   const auto report = nlohmann::json::parse(test::read_text(out / "report.json"));
   EXPECT_EQ(report["layers"]["intersections"], 0);

@@ -26,7 +26,7 @@ std::vector<ParamSpec> slice_params() {
       optional_number_param("band_mm", 0.0, 100.0, "mm",
                             "thickness grid band: distances are exact up to it (default: 4 process.tau0_mm)", true),
       bool_param("planar_baseline", true, "also slice with planar layers for the HT comparison (Fig. 27)"),
-      choice_param("layers", "surface", {"surface", "volume"},
+      choice_param("layers", "volume", {"surface", "volume"},
                    "what makes the layers: the paper's harmonic surfaces on the surface field's level loops, or the "
                    "level sets of the geodesic distance from the base inside the solid (an eikonal solve on a voxel grid)"),
       optional_number_param("volume_voxel_mm", 0.0, 10.0, "mm",
