@@ -11,6 +11,7 @@
 #include "decomposition.h"
 #include "error.h"
 #include "field.h"
+#include "mesh_io.h"
 #include "mesh_geometry.h"
 #include "shapes.h"
 #include "volume_field.h"
@@ -182,4 +183,83 @@ TEST(VolumeField, OneAndTwoThreadsGiveTheSameFieldAndLayers) {
   ASSERT_EQ(layer1.V.rows(), layer2.V.rows());
   EXPECT_TRUE(layer1.V == layer2.V);
   EXPECT_TRUE(layer1.F == layer2.F);
+}
+
+// Nodes on the part's faces belong to the solid, and no node outside does, whatever the
+// rounding: a box whose faces run through grid nodes has exactly the nodes in [0, 10]² per
+// row inside (OpenVDB's own sign flood was replaced by ray winding with exact predicates).
+TEST(VolumeField, NodesOnTheFacesOfABoxAreInsideAndNoOthers) {
+  const auto g = slice::solve_volume_field(test::box(0, 0, 0, 10, 10, 10), 0.0, {0.5, 3});
+  // x, y: 21 nodes from 0 to 10; z: 0.25, 0.75, ... 9.75.
+  EXPECT_EQ(g.inside_nodes, 21u * 21u * 20u);
+  EXPECT_EQ(g.seed_nodes, 21u * 21u);
+}
+
+// A slot two voxels wide is outside the part (OpenVDB's sign flood filled it), so the level
+// sets stop at its walls instead of bridging it.
+TEST(VolumeField, ASlotTwoVoxelsWideIsOutsideAndSplitsTheLayers) {
+  const double h = 0.3;
+  const TriangleMesh part = test::mesh_difference(test::box(-10, -5, 0, 10, 5, 10), test::box(2, -6, 3, 2.6, 6, 11));
+  const harmonic::SolidClipper solid(part);
+  const auto g = slice::solve_volume_field(part, 0.0, {h, 7});
+  EXPECT_GT(g.sample_sdf({2.3, 0, 6}), 0.2);
+  EXPECT_GT(g.sample_sdf({2.15, 0, 6}), 0.1);
+  const slice::LevelCubes cubes(g, 3), voxels(g, 1);
+  const auto pieces = slice::level_pieces(cubes, voxels, 6.0, 0.1, h);
+  ASSERT_EQ(pieces.size(), 2u);  // either side of the slot
+  for (const auto& piece : pieces)
+    for (Eigen::Index v = 0; v < piece.V.rows(); ++v) EXPECT_LT(solid.distance_outside(piece.V.row(v)), 0.05) << piece.V.row(v);
+}
+
+// Remeshing keeps a strip's corners: collapsed freely, a 0.8 mm strip's ends moved in by up
+// to 0.6 mm at the 1 mm layer edge.
+TEST(VolumeLayers, RemeshingKeepsTheCornersOfANarrowStrip) {
+  TriangleMesh strip;  // 0.8 x 24 mm, 0.1 mm squares cut in two
+  const int nx = 240, ny = 8;
+  strip.V.resize((nx + 1) * (ny + 1), 3);
+  strip.F.resize(2 * nx * ny, 3);
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) strip.V.row(j * (nx + 1) + i) << -12 + 0.1 * i, -0.4 + 0.1 * j, 5;
+  for (int j = 0, f = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int a = j * (nx + 1) + i;
+      strip.F.row(f++) << a, a + 1, a + nx + 2;
+      strip.F.row(f++) << a, a + nx + 2, a + nx + 1;
+    }
+  const TriangleMesh r = slice::remeshed_patch(strip, 1.0, 0.1);
+  EXPECT_LT(r.V.rows(), strip.V.rows() / 10);
+  EXPECT_NEAR(r.V.col(0).minCoeff(), -12, 1e-9);
+  EXPECT_NEAR(r.V.col(0).maxCoeff(), 12, 1e-9);
+  EXPECT_NEAR(r.V.col(1).minCoeff(), -0.4, 1e-9);
+  EXPECT_NEAR(r.V.col(1).maxCoeff(), 0.4, 1e-9);
+  EXPECT_NEAR(face_areas(r).sum(), 0.8 * 24, 1e-6);
+}
+
+// The volume layers of thin features stay inside the part and reach its ends: walls 0.8, 1.2
+// and 2 mm thick, a fin leaning 30°, a 1 mm cap on a post (tests/data/remesh/thin_features.scad).
+TEST(VolumeLayers, ThinWallsFinsAndACapStayInsideThePart) {
+  field::FieldOptions fo;
+  const auto f = field::compute_field(read_solid(std::filesystem::path(ISOLAYER_SOURCE_DIR) / "tests/data/remesh/thin_features.off").mesh, fo, "test");
+  const harmonic::SolidClipper solid(f.mesh);
+  slice::DecompositionOptions o;
+  o.method = slice::LayerMethod::Volume;
+  o.volume.voxel = 0.3;
+  o.fill.target_edge = 1.0;
+  const auto d = slice::decompose(f, solid, o);
+  // Measured: 0.000 mm (before: the 0.8 mm wall's layers up to 0.4 mm outside on fin.off).
+  EXPECT_LE(d.outside.max, o.outside_tolerance) << d.outside.worst.transpose();
+  EXPECT_EQ(d.outside.beyond_tolerance, 0u);
+  EXPECT_LT(d.volume.top, 15 + o.volume.voxel);
+  // Every level of the walls (z 4 to 14) reaches the walls' ends, x = ±15, on each wall.
+  for (const double wall_y : {-12.0, -8.0, -4.0}) {
+    int levels = 0;
+    for (const auto& p : d.patches) {
+      const Eigen::RowVector3d lo = p.mesh.V.colwise().minCoeff(), hi = p.mesh.V.colwise().maxCoeff();
+      if (lo.z() < 4 || hi.z() > 14 || lo.y() > wall_y || hi.y() < wall_y) continue;
+      ++levels;
+      EXPECT_NEAR(lo.x(), -15, 0.1) << "wall y = " << wall_y << ", level " << p.delta;
+      EXPECT_NEAR(hi.x(), 15, 0.1) << "wall y = " << wall_y << ", level " << p.delta;
+    }
+    EXPECT_GE(levels, 18) << "wall y = " << wall_y;
+  }
 }

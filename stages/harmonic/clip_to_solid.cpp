@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
+#include <cmath>
 #include <functional>
 
 #include "cgal_surface.h"
@@ -53,6 +54,12 @@ std::size_t SolidClipper::outside_vertices(const TriangleMesh& layer, const std:
 bool SolidClipper::outside(const Eigen::RowVector3d& q, double tolerance) const {
   const Point p(q(0), q(1), q(2));
   return (*impl_->side)(p) == CGAL::ON_UNBOUNDED_SIDE && impl_->tree.squared_distance(p) > tolerance * tolerance;
+}
+
+double SolidClipper::distance_outside(const Eigen::RowVector3d& q) const {
+  const Point p(q(0), q(1), q(2));
+  if ((*impl_->side)(p) != CGAL::ON_UNBOUNDED_SIDE) return 0;
+  return std::sqrt(CGAL::to_double(impl_->tree.squared_distance(p)));
 }
 
 TriangleMesh SolidClipper::clipped(const TriangleMesh& layer, double tolerance) const {

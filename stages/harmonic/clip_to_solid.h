@@ -24,6 +24,9 @@ class SolidClipper {
   TriangleMesh clipped(const TriangleMesh& layer, double tolerance) const;
   // Whether a point lies outside the part by more than `tolerance`.
   bool outside(const Eigen::RowVector3d& p, double tolerance) const;
+  // How far a point lies outside the part (mm): its distance to the surface where it is
+  // outside, 0 inside or on it.
+  double distance_outside(const Eigen::RowVector3d& p) const;
 
  private:
   struct Impl;

@@ -263,9 +263,11 @@ class SpeculativeBuilds {
 // Where the decomposition ends: every vertex of the part above the last level (its field
 // value `level(v)` > δ) must lie within `tolerance` of what is printed, else part of the part
 // would be left out.
+// `hint`, where given, says why of the farthest vertex (appended to the message).
 // @throw InputError naming the level, the farthest such vertex and its distance.
 void check_nothing_left(const field::FieldResult& field, const Eigen::VectorXd& level, const PrintedPart& printed,
-                        double delta, double tolerance, const std::string& why) {
+                        double delta, double tolerance, const std::string& why,
+                        const std::function<std::string(Eigen::Index)>& hint = {}) {
   std::vector<Eigen::Index> above;
   for (Eigen::Index v = 0; v < field.mesh.V.rows(); ++v)
     if (level(v) > delta) above.push_back(v);
@@ -275,10 +277,12 @@ void check_nothing_left(const field::FieldResult& field, const Eigen::VectorXd& 
   });
   const auto far = std::max_element(distance.begin(), distance.end());  // the first of equals: deterministic
   if (far == distance.end() || *far <= tolerance) return;
-  const Eigen::RowVector3d p = field.mesh.V.row(above[static_cast<std::size_t>(far - distance.begin())]);
+  const Eigen::Index v = above[static_cast<std::size_t>(far - distance.begin())];
+  const Eigen::RowVector3d p = field.mesh.V.row(v);
   throw InputError("the decomposition ends below part of the part: " + why + ", but the part's vertex at (" +
                    std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " + std::to_string(p.z()) + ") lies " +
-                   std::to_string(*far) + " mm from everything printed (more than τ_u = " + std::to_string(tolerance) + " mm)");
+                   std::to_string(*far) + " mm from everything printed (more than τ_u = " + std::to_string(tolerance) + " mm)" +
+                   (hint ? hint(v) : std::string()));
 }
 
 // The printed part at the start: S0, the base faces, growing upwards.
@@ -382,41 +386,18 @@ Decomposition decompose_planar(const field::FieldResult& field, const harmonic::
 }
 
 
-// The level's pieces on the coarse lattice, and those of the voxels' level set that no
-// coarse piece comes near (within a coarse cube of its box): parts of the level smaller than
-// the coarse cubes, such as the cow's horn tips in its last levels, which the coarse lattice
-// steps over and which would otherwise be left unprinted.
-std::vector<TriangleMesh> level_pieces(const LevelCubes& cubes, const LevelCubes& voxels, double delta) {
-  std::vector<TriangleMesh> pieces = connected_patches(clipped_level_set(cubes, delta));
-  if (cubes.stride() == 1) return pieces;
-  const double reach = cubes.stride() * cubes.field().h;
-  const std::size_t coarse = pieces.size();
-  for (TriangleMesh& fine : connected_patches(clipped_level_set(voxels, delta))) {
-    const Eigen::Vector3d lo = fine.V.colwise().minCoeff().transpose().array() - reach;
-    const Eigen::Vector3d hi = fine.V.colwise().maxCoeff().transpose().array() + reach;
-    bool near = false;
-    for (std::size_t c = 0; c < coarse && !near; ++c)
-      for (Eigen::Index v = 0; v < pieces[c].V.rows() && !near; ++v) {
-        const Eigen::Vector3d x = pieces[c].V.row(v).transpose();
-        near = (x.array() >= lo.array()).all() && (x.array() <= hi.array()).all();
-      }
-    if (!near) pieces.push_back(std::move(fine));
-  }
-  return pieces;
-}
-
 // The layer patches of the volume field's level δ: the level set clipped to the part, split
 // into its connected patches (level_pieces), each remeshed to the layer edge (in parallel).
 std::vector<LayerPatch> volume_level(const LevelCubes& cubes, const LevelCubes& voxels, double delta,
                                      const DecompositionOptions& o) {
-  const std::vector<TriangleMesh> pieces = level_pieces(cubes, voxels, delta);
+  const std::vector<TriangleMesh> pieces = level_pieces(cubes, voxels, delta, o.outside_tolerance, cubes.field().h);
   std::vector<LayerPatch> out(pieces.size());
   parallel_each(
       out.size(),
       [&](std::size_t i) {
         LayerPatch& p = out[i];
         p.delta = delta;
-        p.mesh = remeshed_patch(pieces[i], o.fill.target_edge);
+        p.mesh = remeshed_patch(pieces[i], o.fill.target_edge, o.outside_tolerance);
         p.on_boundary = boundary_vertices(p.mesh);
         p.oriented = true;
         // d_p: the area-weighted mean normal (up the field), for readers that want one direction.
@@ -498,14 +479,42 @@ Decomposition decompose_volume(const field::FieldResult& field, const harmonic::
     accept(d, printed, record, patches, interval, o.tau_max);
     progress.update(static_cast<long>(delta * 1000));
   }
+  // A vertex the field does not reach lies in a feature thinner than a voxel (the cow's horn
+  // tip at 0.3 mm): no interior node near it, so no level set runs through it.
   check_nothing_left(field, at_vertex, printed, delta, o.tau_max,
-                     "no volume level above δ = " + std::to_string(delta) + " (the field's top is " + std::to_string(top) + " mm)");
+                     "no volume level above δ = " + std::to_string(delta) + " (the field's top is " + std::to_string(top) + " mm)",
+                     [&](Eigen::Index v) {
+                       if (std::isfinite(at_vertex(v))) return std::string();
+                       return std::string(": the volume field does not reach that vertex, whose feature is thinner than its ") +
+                              std::to_string(vf.h) + " mm voxel there (no interior voxel node beside it); choose a smaller " +
+                              "slice.volume_voxel_mm (" + std::to_string(0.5 * vf.h) + " or less), or thicken the feature";
+                     });
   return d;
 }
-}  // namespace
+// Decomposition::outside of the final layers (parallel over vertices, reduced in order).
+void measure_outside(Decomposition& d, const harmonic::SolidClipper& solid, double tolerance) {
+  std::vector<double> distance;
+  std::vector<Eigen::Vector3d> where;
+  for (const auto& p : d.patches) {
+    const std::size_t first = distance.size();
+    distance.resize(first + std::size_t(p.mesh.V.rows()));
+    tbb::parallel_for(Eigen::Index{0}, p.mesh.V.rows(),
+                      [&](Eigen::Index v) { distance[first + std::size_t(v)] = solid.distance_outside(p.mesh.V.row(v)); });
+    for (Eigen::Index v = 0; v < p.mesh.V.rows(); ++v) where.push_back(p.mesh.V.row(v).transpose());
+  }
+  if (distance.empty()) return;
+  const auto far = std::max_element(distance.begin(), distance.end());  // the first of equals
+  d.outside.max = *far;
+  d.outside.worst = where[std::size_t(far - distance.begin())];
+  d.outside.beyond_tolerance = std::size_t(std::count_if(distance.begin(), distance.end(), [&](double x) { return x > tolerance; }));
+  std::vector<double> sorted = distance;
+  const auto k = static_cast<std::ptrdiff_t>(0.99 * double(sorted.size() - 1) + 0.5);
+  std::nth_element(sorted.begin(), sorted.begin() + k, sorted.end());
+  d.outside.p99 = sorted[std::size_t(k)];
+}
 
-Decomposition decompose(const field::FieldResult& field, const harmonic::SolidClipper& solid,
-                        const DecompositionOptions& o) {
+Decomposition decompose_by_method(const field::FieldResult& field, const harmonic::SolidClipper& solid,
+                                  const DecompositionOptions& o) {
   if (o.fixed_interval > 0) return decompose_planar(field, solid, o);
   if (o.method == LayerMethod::Volume) return decompose_volume(field, solid, o);
   const contours::FieldSurface surface(field.mesh, field.delta, field.normals);
@@ -623,6 +632,14 @@ Decomposition decompose(const field::FieldResult& field, const harmonic::SolidCl
     progress.update(static_cast<long>(delta * 1000));
   }
   check_nothing_left(field, field.delta, printed, delta, o.tau_max, "no level above δ = " + std::to_string(delta) + " (Eq. 10 reaches δ_max)");
+  return d;
+}
+}  // namespace
+
+Decomposition decompose(const field::FieldResult& field, const harmonic::SolidClipper& solid,
+                        const DecompositionOptions& o) {
+  Decomposition d = decompose_by_method(field, solid, o);
+  measure_outside(d, solid, o.outside_tolerance);
   return d;
 }
 

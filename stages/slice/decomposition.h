@@ -77,6 +77,14 @@ struct Decomposition {
   std::size_t thin_faces_left = 0, thin_patches_left = 0, empty_levels = 0;
   // Vertices thicker than τ_u whose sub-layer pass points would leave the part (Fig. 18).
   std::size_t passes_outside = 0;
+  // How far the final layers' vertices lie outside the part (mm; 0 inside): the largest, the
+  // 99th percentile, where the largest is, and how many lie farther out than
+  // options.outside_tolerance.
+  struct Outside {
+    double max = 0, p99 = 0;
+    Eigen::Vector3d worst = Eigen::Vector3d::Zero();
+    std::size_t beyond_tolerance = 0;
+  } outside;
   LayerMethod method = LayerMethod::Surface;
   // LayerMethod::Volume: the grid of the volume field (voxel in mm, nodes inside the part,
   // seeds at the base, interior nodes not reached) and the field's top (mm).

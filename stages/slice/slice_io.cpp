@@ -49,6 +49,10 @@ nlohmann::json slice_report(const Decomposition& c, const Decomposition& p, doub
                  {"empty_levels", c.empty_levels},
                  {"passes_outside", c.passes_outside},
                  {"rectifications", rect}};
+  j["layers"]["outside_mm"] = {{"max", c.outside.max},
+                               {"p99", c.outside.p99},
+                               {"worst", {c.outside.worst.x(), c.outside.worst.y(), c.outside.worst.z()}},
+                               {"beyond_tolerance", c.outside.beyond_tolerance}};
   j["layers"]["method"] = c.method == LayerMethod::Volume ? "volume" : "surface";
   if (c.method == LayerMethod::Volume)
     j["volume_field"] = {{"voxel_mm", c.volume.voxel},

@@ -1,5 +1,6 @@
 #include "volume_field.h"
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/MeshToVolume.h>
 #include <tbb/parallel_for.h>
@@ -8,6 +9,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <numeric>
+#include <utility>
 #include <queue>
 
 #include "error.h"
@@ -16,11 +19,98 @@ namespace isolayer::slice {
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
+using Point2 = CGAL::Exact_predicates_inexact_constructions_kernel::Point_2;
 
-// The part's signed distance at every node (OpenVDB): exact within `band` + 1 voxels of the
-// surface on either side, beyond it ±(band + 1) voxels with the sign of the side (OpenVDB
-// fills the inside by its sign flood). Only the sign is used deeper inside: exact distances
-// throughout the interior cost a fifth of the bunny's volume slice.
+// Per node whether it lies inside the part, by the winding number of the vertical ray
+// through its column: the crossings of each column with the triangles below a node, +1 for a
+// face whose normal points down (entering), -1 up. OpenVDB's own sign (a flood fill through
+// the voxels the surface does not cross) filled slots up to two voxels wide: on
+// tests/data/remesh/slot.off the 0.6 mm slot was inside at the 0.3 mm voxel, and the layers
+// bridged it 0.3 mm outside the part. A column meets a triangle where its projection covers
+// the column's point; each edge is tested by the same arithmetic from both of its triangles
+// (its ends in lexicographic order), and a point on an edge's line belongs to the side a fixed
+// perturbation (-ε, 1) would move it to, so that a ray through an edge or vertex meets exactly
+// one of the triangles around it (a silhouette edge: both or neither, entering and leaving).
+// The orientations are CGAL's exact predicates: on fin.off, whose end caps the field stage's
+// remeshing leaves a hair off vertical, rounded ones lost a crossing and filled the columns
+// on the fin's end face up to the top of the grid.
+std::vector<std::uint8_t> inside_nodes(const TriangleMesh& part, const VolumeField& g) {
+  // The triangles over each column (CSR), by their projected bounding boxes.
+  const std::int64_t columns = g.nx * g.ny;
+  std::vector<std::int64_t> offsets(std::size_t(columns + 1), 0), ids;
+  auto column_range = [&](Eigen::Index f, std::int64_t lo[2], std::int64_t hi[2]) {
+    for (int a = 0; a < 2; ++a) {
+      double mn = std::numeric_limits<double>::infinity(), mx = -mn;
+      for (int k = 0; k < 3; ++k) mn = std::min(mn, part.V(part.F(f, k), a)), mx = std::max(mx, part.V(part.F(f, k), a));
+      // (a column more either side: a rounded quotient must not drop a triangle whose edge
+      // runs through the column; the exact test below decides)
+      lo[a] = std::max<std::int64_t>(0, std::int64_t(std::floor((mn - g.origin[a]) / g.h)));
+      hi[a] = std::min<std::int64_t>((a ? g.ny : g.nx) - 1, std::int64_t(std::ceil((mx - g.origin[a]) / g.h)));
+    }
+  };
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pass == 1) {
+      std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
+      ids.resize(std::size_t(offsets.back()));
+    }
+    std::vector<std::int64_t> fill(offsets.begin(), offsets.end() - 1);
+    for (Eigen::Index f = 0; f < part.F.rows(); ++f) {
+      std::int64_t lo[2], hi[2];
+      column_range(f, lo, hi);
+      for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
+        for (std::int64_t i = lo[0]; i <= hi[0]; ++i) {
+          const std::int64_t c = i + g.nx * j;
+          if (pass == 0) ++offsets[std::size_t(c + 1)];
+          else ids[std::size_t(fill[std::size_t(c)]++)] = f;
+        }
+    }
+  }
+  std::vector<std::uint8_t> inside(std::size_t(g.nx * g.ny * g.nz), 0);
+  tbb::parallel_for(std::int64_t{0}, columns, [&](std::int64_t c) {
+    const Point2 column(g.origin.x() + g.h * double(c % g.nx), g.origin.y() + g.h * double(c / g.nx));
+    std::vector<std::pair<double, int>> crossings;  // (z, winding change)
+    for (std::int64_t n = offsets[std::size_t(c)]; n < offsets[std::size_t(c + 1)]; ++n) {
+      const Eigen::Index f = ids[std::size_t(n)];
+      Eigen::Vector3d p[3];
+      Point2 q[3];
+      for (int k = 0; k < 3; ++k) p[k] = part.V.row(part.F(f, k)).transpose(), q[k] = Point2(p[k].x(), p[k].y());
+      const CGAL::Orientation turn = CGAL::orientation(q[0], q[1], q[2]);
+      if (turn == CGAL::COLLINEAR) continue;  // a vertical face: the ray runs along it
+      bool covers = true;
+      double w[3];
+      for (int k = 0; k < 3 && covers; ++k) {
+        // Edge k runs between q[k+1] and q[k+2], opposite q[k]; from its lexicographically
+        // smaller end, so that both of its triangles ask the same question.
+        const Point2& a0 = q[(k + 1) % 3];
+        const Point2& b0 = q[(k + 2) % 3];
+        const bool swap = CGAL::compare_xy(b0, a0) == CGAL::SMALLER;
+        const Point2& a = swap ? b0 : a0;
+        const Point2& b = swap ? a0 : b0;
+        const CGAL::Orientation at = CGAL::orientation(a, b, column), side = CGAL::orientation(a, b, q[k]);
+        covers = at != CGAL::COLLINEAR ? at == side : side == CGAL::LEFT_TURN;  // on the line: the side left of a -> b
+        w[k] = std::abs((b.x() - a.x()) * (column.y() - a.y()) - (b.y() - a.y()) * (column.x() - a.x()));
+      }
+      if (!covers) continue;
+      const double sum = w[0] + w[1] + w[2];
+      const double z = sum > 0 ? (w[0] * p[0].z() + w[1] * p[1].z() + w[2] * p[2].z()) / sum : p[0].z();
+      crossings.emplace_back(z, turn == CGAL::LEFT_TURN ? -1 : 1);  // an outward normal pointing up: leaving
+    }
+    std::sort(crossings.begin(), crossings.end());
+    int winding = 0;
+    std::size_t next = 0;
+    for (std::int64_t k = 0; k < g.nz; ++k) {
+      const double z = g.origin.z() + g.h * double(k);
+      while (next < crossings.size() && crossings[next].first < z) winding += crossings[next++].second;
+      inside[std::size_t(c + columns * k)] = winding > 0;
+    }
+  });
+  return inside;
+}
+
+// The part's signed distance at every node: OpenVDB's unsigned distance, exact within `band`
+// + 1 voxels of the surface, beyond it (band + 1) voxels; the sign from inside_nodes. Only
+// the sign is used deeper inside: exact distances throughout the interior cost a fifth of the
+// bunny's volume slice.
 void signed_distance(const TriangleMesh& part, VolumeField& g, int band) {
   openvdb::initialize();
   auto xform = openvdb::math::Transform::createLinearTransform(g.h);
@@ -32,14 +122,22 @@ void signed_distance(const TriangleMesh& part, VolumeField& g, int band) {
   for (Eigen::Index f = 0; f < part.F.rows(); ++f)
     triangles[std::size_t(f)] = openvdb::Vec3I(unsigned(part.F(f, 0)), unsigned(part.F(f, 1)), unsigned(part.F(f, 2)));
   const std::vector<openvdb::Vec4I> quads;
-  const auto grid = openvdb::tools::meshToSignedDistanceField<openvdb::FloatGrid>(
-      *xform, points, triangles, quads, float(band + 1), float(band + 1));
+  const auto grid = openvdb::tools::meshToUnsignedDistanceField<openvdb::FloatGrid>(*xform, points, triangles, quads,
+                                                                                     float(band + 1));
+  const std::vector<std::uint8_t> inside = inside_nodes(part, g);
   g.sdf.assign(static_cast<std::size_t>(g.nx * g.ny * g.nz), kInf);
+  const float surface = float(1e-5 * g.h);
   tbb::parallel_for(std::int64_t{0}, g.nz, [&](std::int64_t k) {
     auto acc = grid->getConstAccessor();
     for (std::int64_t j = 0; j < g.ny; ++j)
-      for (std::int64_t i = 0; i < g.nx; ++i)
-        g.sdf[std::size_t(g.index(i, j, k))] = acc.getValue(openvdb::Coord(int(i), int(j), int(k)));
+      for (std::int64_t i = 0; i < g.nx; ++i) {
+        const auto v = std::size_t(g.index(i, j, k));
+        const float d = std::abs(acc.getValue(openvdb::Coord(int(i), int(j), int(k))));
+        // A node on the surface (within float rounding of it) belongs to the closed solid, on
+        // whichever side its ray fell: the zig-zag prism's nodes on the wall below a reflex
+        // edge, left outside, moved the edge a voxel in (0.57 mm over the exact distance).
+        g.sdf[v] = inside[v] || d <= surface ? -std::max(d, 1e-7f) : d;
+      }
   });
 }
 

@@ -29,25 +29,32 @@ double crossing_parameter(double a, double b, double level) {
 // Where the part's surface crosses the segment p0-p1 whose ends have the signed distances s0
 // and s1 (of opposite signs): regula falsi (Illinois) on the trilinear signed distance along
 // it, from the linear guess, so that a layer's boundary lies on the surface although the
-// segment is longer than a voxel; kept off the ends as crossing_parameter does.
+// segment is longer than a voxel. Iterated until the bracket is 1e-6 mm long (8 fixed
+// iterations left the bracket wide where the segment starts on the surface and runs along
+// it, by a thin fin's end: the secant of that bracket put the cut 0.4 mm outside the fin),
+// and the bracket's inside end is returned, so that the cut never lies outside the part's
+// interpolated surface; kept off the ends as crossing_parameter does.
 double surface_crossing(const VolumeField& g, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double s0, double s1) {
-  double t0 = 0, t1 = 1, f0 = s0, f1 = s1;
+  // The bracket [t_in, t_out] (either order): signed distance <= 0 at t_in, > 0 at t_out.
+  const bool first_inside = s0 <= 0;
+  double t_in = first_inside ? 0 : 1, t_out = 1 - t_in, f_in = first_inside ? s0 : s1, f_out = first_inside ? s1 : s0;
+  const double length = (p1 - p0).norm();
   int side = 0;
-  for (int iteration = 0; iteration < 8 && f0 != f1; ++iteration) {
-    const double t = (t0 * f1 - t1 * f0) / (f1 - f0);
+  for (int iteration = 0; iteration < 100 && std::abs(t_out - t_in) * length > 1e-6 && f_out != f_in; ++iteration) {
+    const double t = (t_in * f_out - t_out * f_in) / (f_out - f_in);
     const double f = g.sample_sdf(p0 + t * (p1 - p0));
     if (!std::isfinite(f)) break;
-    if ((f <= 0) == (f0 <= 0)) {
-      t0 = t, f0 = f;
-      if (side == -1) f1 *= 0.5;
+    if (f <= 0) {
+      t_in = t, f_in = f;
+      if (side == -1) f_out *= 0.5;  // Illinois: the end kept twice has its value halved
       side = -1;
     } else {
-      t1 = t, f1 = f;
-      if (side == 1) f0 *= 0.5;
+      t_out = t, f_out = f;
+      if (side == 1) f_in *= 0.5;
       side = 1;
     }
   }
-  return std::clamp(f0 == f1 ? 0.5 * (t0 + t1) : (t0 * f1 - t1 * f0) / (f1 - f0), 1e-4, 1 - 1e-4);
+  return std::clamp(t_in, 1e-4, 1 - 1e-4);
 }
 
 struct PairHash {
@@ -55,6 +62,10 @@ struct PairHash {
     return std::hash<std::int64_t>()(p.first * 0x9E3779B97F4A7C15LL ^ p.second);
   }
 };
+
+// An edge's ends, smaller first, by value (std::minmax<std::int64_t> of two ints returns
+// references to the converted temporaries, dangling after the statement).
+std::pair<std::int64_t, std::int64_t> ordered_edge(std::int64_t a, std::int64_t b) { return {std::min(a, b), std::max(a, b)}; }
 
 // Vertices made on the edges of something (grid edges, triangle edges), one per edge.
 struct EdgeVertices {
@@ -85,7 +96,7 @@ std::vector<int> face_components(const TriangleMesh& mesh) {
   std::unordered_map<std::pair<std::int64_t, std::int64_t>, std::size_t, PairHash> first;
   for (std::size_t f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) {
-      const auto e = std::minmax<std::int64_t>(mesh.F(Eigen::Index(f), k), mesh.F(Eigen::Index(f), (k + 1) % 3));
+      const auto e = ordered_edge(mesh.F(Eigen::Index(f), k), mesh.F(Eigen::Index(f), (k + 1) % 3));
       auto [it, added] = first.try_emplace({e.first, e.second}, f);
       if (!added) {
         const std::size_t a = find(it->second), b = find(f);
@@ -119,7 +130,203 @@ TriangleMesh submesh(const Eigen::Ref<const Vertices>& V, const std::vector<std:
   return out;
 }
 
+// The edges of a mesh that one face uses.
+std::vector<std::array<int, 2>> border_edges(const TriangleMesh& mesh) {
+  std::unordered_map<std::pair<std::int64_t, std::int64_t>, int, PairHash> uses;
+  std::vector<std::pair<std::int64_t, std::int64_t>> order;
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const auto e = ordered_edge(mesh.F(f, k), mesh.F(f, (k + 1) % 3));
+      if (uses[{e.first, e.second}]++ == 0) order.emplace_back(e.first, e.second);
+    }
+  std::vector<std::array<int, 2>> out;
+  for (const auto& e : order)
+    if (uses[e] == 1) out.push_back({int(e.first), int(e.second)});
+  return out;
+}
+
+// Segments binned in cubic cells, for whether a point lies within `reach` of one of them.
+class SegmentCells {
+ public:
+  SegmentCells(const VolumeField& g, double cell, double reach) : g_(g), cell_(cell), reach_(reach) {}
+  void add(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    const std::size_t s = segments_.size();
+    segments_.emplace_back(a, b);
+    const Eigen::Vector3d lo = a.cwiseMin(b).array() - reach_, hi = a.cwiseMax(b).array() + reach_;
+    const auto c0 = cell(lo), c1 = cell(hi);
+    for (std::int64_t k = c0[2]; k <= c1[2]; ++k)
+      for (std::int64_t j = c0[1]; j <= c1[1]; ++j)
+        for (std::int64_t i = c0[0]; i <= c1[0]; ++i) cells_[key(i, j, k)].push_back(s);
+  }
+  bool near(const Eigen::Vector3d& p) const {
+    const auto c = cell(p);
+    const auto it = cells_.find(key(c[0], c[1], c[2]));
+    if (it == cells_.end()) return false;
+    for (const std::size_t s : it->second) {
+      const auto& [a, b] = segments_[s];
+      const Eigen::Vector3d d = b - a;
+      const double t = d.squaredNorm() > 0 ? std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+      if ((a + t * d - p).squaredNorm() <= reach_ * reach_) return true;
+    }
+    return false;
+  }
+
+ private:
+  std::array<std::int64_t, 3> cell(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d x = ((p - g_.origin) / cell_).array().floor();
+    return {std::int64_t(x.x()), std::int64_t(x.y()), std::int64_t(x.z())};
+  }
+  std::int64_t key(std::int64_t i, std::int64_t j, std::int64_t k) const { return i + (std::int64_t(1) << 20) * (j + (std::int64_t(1) << 20) * k); }
+  const VolumeField& g_;
+  double cell_, reach_;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> segments_;
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> cells_;
+};
+
+// Whether the borders of `pieces` lie within the cells' reach of their segments and, where
+// `field` is given, no farther outside the part than `outside`: at their vertices and at
+// points at most `spacing` apart along their edges (the coarse pieces of a 1 mm wall broke
+// off across it, on edges whose ends lie on its two faces).
+bool borders_near(const std::vector<const TriangleMesh*>& pieces, const SegmentCells& cells, double spacing,
+                  const VolumeField* field = nullptr, double outside = 0) {
+  for (const TriangleMesh* m : pieces)
+    for (const auto& e : border_edges(*m)) {
+      const Eigen::Vector3d a = m->V.row(e[0]).transpose(), b = m->V.row(e[1]).transpose();
+      const int n = std::max(1, int(std::ceil((b - a).norm() / spacing)));
+      for (int k = 0; k <= n; ++k) {
+        const Eigen::Vector3d p = a + (double(k) / n) * (b - a);
+        if (!cells.near(p) || (field && field->sample_sdf(p) > outside)) return false;
+      }
+    }
+  return true;
+}
+
+// Marks the vertices of polyline[first .. last] that Douglas-Peucker simplification keeps at
+// `tolerance` (the ends are kept by the caller).
+void douglas_peucker(const TriangleMesh& m, const std::vector<int>& polyline, std::size_t first, std::size_t last,
+                     double tolerance, std::vector<bool>& keep) {
+  if (last <= first + 1) return;
+  const Eigen::Vector3d a = m.V.row(polyline[first]).transpose(), b = m.V.row(polyline[last]).transpose(), d = b - a;
+  double far = -1;
+  std::size_t at = first;
+  for (std::size_t k = first + 1; k < last; ++k) {
+    const Eigen::Vector3d p = m.V.row(polyline[k]).transpose();
+    const double t = d.squaredNorm() > 0 ? std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+    if (const double e = (a + t * d - p).norm(); e > far) far = e, at = k;
+  }
+  if (far <= tolerance) return;
+  keep[std::size_t(polyline[at])] = true;
+  douglas_peucker(m, polyline, first, at, tolerance, keep);
+  douglas_peucker(m, polyline, at, last, tolerance, keep);
+}
+
 }  // namespace
+
+std::vector<bool> border_corners(const TriangleMesh& mesh, double tolerance) {
+  std::vector<std::vector<int>> next(std::size_t(mesh.V.rows()));
+  for (const auto& e : border_edges(mesh)) next[std::size_t(e[0])].push_back(e[1]), next[std::size_t(e[1])].push_back(e[0]);
+  std::vector<bool> keep(next.size(), false);
+  std::unordered_map<std::pair<std::int64_t, std::int64_t>, bool, PairHash> walked;
+  // The border as polylines: between vertices on other than two border edges (bow ties,
+  // kept), then the closed loops left, each from its smallest vertex (kept) and split at the
+  // vertex farthest from it.
+  auto walk = [&](int from, int to) {
+    std::vector<int> line{from};
+    for (int prev = from, at = to;;) {
+      walked[ordered_edge(prev, at)] = true;
+      line.push_back(at);
+      if (next[std::size_t(at)].size() != 2 || at == from) break;
+      const int step = next[std::size_t(at)][0] == prev ? next[std::size_t(at)][1] : next[std::size_t(at)][0];
+      prev = at, at = step;
+    }
+    return line;
+  };
+  for (int pass = 0; pass < 2; ++pass)
+    for (std::size_t v = 0; v < next.size(); ++v) {
+      if (next[v].empty() || (pass == 0) == (next[v].size() == 2)) continue;
+      for (const int w : next[v]) {
+        if (walked.count(ordered_edge(int(v), w))) continue;
+        keep[v] = true;
+        std::vector<int> line = walk(int(v), w);
+        std::size_t split = line.size() - 1;
+        if (line.back() == int(v) && line.size() > 3) {  // a closed loop: split at the farthest vertex
+          double far = -1;
+          for (std::size_t k = 1; k + 1 < line.size(); ++k)
+            if (const double d = (mesh.V.row(line[k]) - mesh.V.row(Eigen::Index(v))).norm(); d > far) far = d, split = k;
+          keep[std::size_t(line[split])] = true;
+          douglas_peucker(mesh, line, 0, split, tolerance, keep);
+        }
+        douglas_peucker(mesh, line, line.back() == int(v) ? split : 0, line.size() - 1, tolerance, keep);
+        keep[std::size_t(line.back())] = true;
+      }
+    }
+  return keep;
+}
+
+std::vector<TriangleMesh> level_pieces(const LevelCubes& cubes, const LevelCubes& voxels, double delta, double tolerance,
+                                       double shortfall) {
+  std::vector<TriangleMesh> fine = connected_patches(clipped_level_set(voxels, delta));
+  if (cubes.stride() == 1) return fine;
+  std::vector<TriangleMesh> coarse = connected_patches(clipped_level_set(cubes, delta));
+  const VolumeField& g = cubes.field();
+  // Groups (union-find over coarse pieces 0 .. C-1 and fine pieces C ..): a coarse vertex
+  // joins the fine pieces with a vertex in its voxel or the 26 around it.
+  const std::size_t nc = coarse.size(), n = nc + fine.size();
+  std::vector<std::size_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](std::size_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  auto voxel = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d x = ((p - g.origin) / g.h).array().floor();
+    return std::array<std::int64_t, 3>{std::int64_t(x.x()), std::int64_t(x.y()), std::int64_t(x.z())};
+  };
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> fine_at;  // voxel -> fine pieces with a vertex there
+  auto key = [&](std::int64_t i, std::int64_t j, std::int64_t k) { return i + (g.nx + 2) * (j + (g.ny + 2) * k); };
+  for (std::size_t f = 0; f < fine.size(); ++f)
+    for (Eigen::Index v = 0; v < fine[f].V.rows(); ++v) {
+      const auto c = voxel(fine[f].V.row(v).transpose());
+      auto& list = fine_at[key(c[0], c[1], c[2])];
+      if (list.empty() || list.back() != f) list.push_back(f);
+    }
+  for (std::size_t c = 0; c < nc; ++c)
+    for (Eigen::Index v = 0; v < coarse[c].V.rows(); ++v) {
+      const auto x = voxel(coarse[c].V.row(v).transpose());
+      for (int d = 0; d < 27; ++d) {
+        const auto it = fine_at.find(key(x[0] + d % 3 - 1, x[1] + d / 3 % 3 - 1, x[2] + d / 9 - 1));
+        if (it == fine_at.end()) continue;
+        for (const std::size_t f : it->second) {
+          const std::size_t a = find(c), b = find(nc + f);
+          if (a != b) parent[std::max(a, b)] = std::min(a, b);
+        }
+      }
+    }
+  // Per group, in order of its smallest member: the coarse pieces if faithful, else the fine.
+  std::vector<std::vector<std::size_t>> members(n);
+  for (std::size_t x = 0; x < n; ++x) members[find(x)].push_back(x);
+  std::vector<TriangleMesh> out;
+  const double cell = cubes.stride() * g.h;
+  for (const auto& group : members) {
+    std::vector<const TriangleMesh*> mc, mf;
+    for (const std::size_t x : group) (x < nc ? mc : mf).push_back(x < nc ? &coarse[x] : &fine[x - nc]);
+    if (group.empty()) continue;
+    // (as many pieces either way: the coarse lattice neither breaks a piece nor joins two)
+    bool faithful = !mc.empty() && mc.size() == mf.size();
+    if (faithful) {
+      SegmentCells coarse_border(g, cell, shortfall), fine_border(g, cell, shortfall);
+      for (const TriangleMesh* m : mc)
+        for (const auto& e : border_edges(*m)) coarse_border.add(m->V.row(e[0]).transpose(), m->V.row(e[1]).transpose());
+      for (const TriangleMesh* m : mf)
+        for (const auto& e : border_edges(*m)) fine_border.add(m->V.row(e[0]).transpose(), m->V.row(e[1]).transpose());
+      faithful = borders_near(mf, coarse_border, g.h) && borders_near(mc, fine_border, 0.5 * g.h, &g, tolerance);
+    }
+    // (a coarse piece with no fine piece near lies where the voxels' level set has no known
+    // cube: beyond the band, outside the part)
+    for (const TriangleMesh* m : (faithful ? mc : mf)) out.push_back(*m);
+  }
+  return out;
+}
 
 LevelCubes::LevelCubes(const VolumeField& g, int stride) : field_(g), stride_(std::max(1, stride)), bucket_(g.h * stride_) {
   const std::int64_t s = stride_;
@@ -284,10 +491,14 @@ std::vector<TriangleMesh> connected_patches(const TriangleMesh& mesh) {
   return out;
 }
 
-TriangleMesh remeshed_patch(const TriangleMesh& patch, double edge) {
+TriangleMesh remeshed_patch(const TriangleMesh& patch, double edge, double tolerance) {
+  const std::vector<bool> corner = border_corners(patch, tolerance);
   cgal::Surface s = cgal::to_surface(patch);
-  CGAL::Polygon_mesh_processing::isotropic_remeshing(faces(s), edge, s,
-                                                     CGAL::parameters::number_of_iterations(1).protect_constraints(false));
+  auto keep = s.add_property_map<cgal::Surface::Vertex_index, bool>("v:corner", false).first;
+  for (std::size_t v = 0; v < corner.size(); ++v)
+    keep[cgal::Surface::Vertex_index(static_cast<cgal::Surface::size_type>(v))] = corner[v];
+  CGAL::Polygon_mesh_processing::isotropic_remeshing(
+      faces(s), edge, s, CGAL::parameters::number_of_iterations(1).protect_constraints(false).vertex_is_constrained_map(keep));
   return cgal::to_triangle_mesh(s);
 }
 

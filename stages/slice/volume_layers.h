@@ -55,9 +55,38 @@ TriangleMesh clipped_level_set(const LevelCubes& cubes, double delta);
 // The connected patches of a level (faces joined by shared edges), in order of their first face.
 std::vector<TriangleMesh> connected_patches(const TriangleMesh& mesh);
 
+// The level's connected pieces, each taken from the coarse lattice `cubes` where it is
+// faithful to the voxels' level set, else from `voxels`. Pieces of the two level sets are
+// grouped where a coarse vertex lies in or next to a voxel holding a fine vertex; a group's
+// coarse pieces are kept when they are as many as the fine ones, their borders lie within
+// `shortfall` of the fine pieces' borders and the fine borders within `shortfall` of theirs
+// (vertices, and points half a voxel apart along the coarse edges), and their borders lie
+// no farther than `tolerance` outside the part (the interpolated signed distance); else the
+// group's fine pieces replace them. The coarse lattice steps over what is thinner
+// than its cubes: on the twisted 0.6 mm fins (tests/data/remesh/twist_fins.off) whole
+// stretches of fin were missing from the coarse pieces, and the cow's horn tips in its last
+// levels (fine pieces with no coarse piece near are taken as they are). A shortfall of a
+// voxel accepts the coarse cubes' chamfers of a part's vertical edges (up to 0.5 mm at a
+// right angle, at stride 3 and 0.3 mm voxels), which would otherwise send every level of a
+// box to the voxels' level set, at three times the slice time on tests/data/remesh/fin.off.
+// @param tolerance, shortfall mm: as above
+// @note cubes and voxels are of the same field; voxels has stride 1
+std::vector<TriangleMesh> level_pieces(const LevelCubes& cubes, const LevelCubes& voxels, double delta, double tolerance,
+                                       double shortfall);
+
+// The corners of a mesh's border: per vertex, whether Douglas-Peucker simplification of the
+// border polylines at `tolerance` (mm) keeps it. The polylines run between border vertices
+// on other than two border edges (bow ties, which clipping can leave: corners too); a closed
+// loop is split at its smallest vertex and the vertex farthest from it (both corners).
+std::vector<bool> border_corners(const TriangleMesh& mesh, double tolerance);
+
 // A patch remeshed isotropically (CGAL) to `edge` (mm); its border stays on the border
-// polyline it had, the orientation is kept.
+// polyline it had, the orientation is kept, and the border's corners (border_corners at
+// `tolerance`, mm) stay where they are, so that the border stays within about `tolerance`
+// of where it was.
+// Collapsed freely, the corners of a 0.8 mm fin's layer went, and the layer ended up to
+// 0.6 mm short of the fin's ends (x -11.6 .. 11.4 of -12 .. 12).
 // @throw std::runtime_error where the patch is not a manifold surface (a bug of extraction)
-TriangleMesh remeshed_patch(const TriangleMesh& patch, double edge);
+TriangleMesh remeshed_patch(const TriangleMesh& patch, double edge, double tolerance);
 
 }  // namespace isolayer::slice
