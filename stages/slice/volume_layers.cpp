@@ -130,18 +130,21 @@ TriangleMesh submesh(const Eigen::Ref<const Vertices>& V, const std::vector<std:
   return out;
 }
 
-// The edges of a mesh that one face uses.
+// The edges of a mesh that one face uses, in increasing order (by sorting: a hash map of the
+// voxels' level set's edges took a third of a bunny level's extraction).
 std::vector<std::array<int, 2>> border_edges(const TriangleMesh& mesh) {
-  std::unordered_map<std::pair<std::int64_t, std::int64_t>, int, PairHash> uses;
-  std::vector<std::pair<std::int64_t, std::int64_t>> order;
+  std::vector<std::pair<std::int64_t, std::int64_t>> edges;
+  edges.reserve(std::size_t(3 * mesh.F.rows()));
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const auto e = ordered_edge(mesh.F(f, k), mesh.F(f, (k + 1) % 3));
-      if (uses[{e.first, e.second}]++ == 0) order.emplace_back(e.first, e.second);
-    }
+    for (int k = 0; k < 3; ++k) edges.push_back(ordered_edge(mesh.F(f, k), mesh.F(f, (k + 1) % 3)));
+  std::sort(edges.begin(), edges.end());
   std::vector<std::array<int, 2>> out;
-  for (const auto& e : order)
-    if (uses[e] == 1) out.push_back({int(e.first), int(e.second)});
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i + 1;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j == i + 1) out.push_back({int(edges[i].first), int(edges[i].second)});
+    i = j;
+  }
   return out;
 }
 
@@ -183,15 +186,22 @@ class SegmentCells {
   std::unordered_map<std::int64_t, std::vector<std::size_t>> cells_;
 };
 
+// A piece and its border edges (computed once: sorting a voxels' piece's edges is a tenth
+// of a bunny level's extraction).
+struct Bordered {
+  const TriangleMesh* mesh;
+  std::vector<std::array<int, 2>> border;
+};
+
 // Whether the borders of `pieces` lie within the cells' reach of their segments and, where
 // `field` is given, no farther outside the part than `outside`: at their vertices and at
 // points at most `spacing` apart along their edges (the coarse pieces of a 1 mm wall broke
 // off across it, on edges whose ends lie on its two faces).
-bool borders_near(const std::vector<const TriangleMesh*>& pieces, const SegmentCells& cells, double spacing,
+bool borders_near(const std::vector<Bordered>& pieces, const SegmentCells& cells, double spacing,
                   const VolumeField* field = nullptr, double outside = 0) {
-  for (const TriangleMesh* m : pieces)
-    for (const auto& e : border_edges(*m)) {
-      const Eigen::Vector3d a = m->V.row(e[0]).transpose(), b = m->V.row(e[1]).transpose();
+  for (const Bordered& m : pieces)
+    for (const auto& e : m.border) {
+      const Eigen::Vector3d a = m.mesh->V.row(e[0]).transpose(), b = m.mesh->V.row(e[1]).transpose();
       const int n = std::max(1, int(std::ceil((b - a).norm() / spacing)));
       for (int k = 0; k <= n; ++k) {
         const Eigen::Vector3d p = a + (double(k) / n) * (b - a);
@@ -282,22 +292,24 @@ std::vector<TriangleMesh> level_pieces(const LevelCubes& cubes, const LevelCubes
     const Eigen::Vector3d x = ((p - g.origin) / g.h).array().floor();
     return std::array<std::int64_t, 3>{std::int64_t(x.x()), std::int64_t(x.y()), std::int64_t(x.z())};
   };
-  std::unordered_map<std::int64_t, std::vector<std::size_t>> fine_at;  // voxel -> fine pieces with a vertex there
+  // (voxel, fine piece) for every fine vertex, sorted: a coarse vertex's neighbours by binary search
+  std::vector<std::pair<std::int64_t, std::size_t>> fine_at;
   auto key = [&](std::int64_t i, std::int64_t j, std::int64_t k) { return i + (g.nx + 2) * (j + (g.ny + 2) * k); };
   for (std::size_t f = 0; f < fine.size(); ++f)
     for (Eigen::Index v = 0; v < fine[f].V.rows(); ++v) {
       const auto c = voxel(fine[f].V.row(v).transpose());
-      auto& list = fine_at[key(c[0], c[1], c[2])];
-      if (list.empty() || list.back() != f) list.push_back(f);
+      fine_at.emplace_back(key(c[0], c[1], c[2]), f);
     }
+  std::sort(fine_at.begin(), fine_at.end());
+  fine_at.erase(std::unique(fine_at.begin(), fine_at.end()), fine_at.end());
   for (std::size_t c = 0; c < nc; ++c)
     for (Eigen::Index v = 0; v < coarse[c].V.rows(); ++v) {
       const auto x = voxel(coarse[c].V.row(v).transpose());
       for (int d = 0; d < 27; ++d) {
-        const auto it = fine_at.find(key(x[0] + d % 3 - 1, x[1] + d / 3 % 3 - 1, x[2] + d / 9 - 1));
-        if (it == fine_at.end()) continue;
-        for (const std::size_t f : it->second) {
-          const std::size_t a = find(c), b = find(nc + f);
+        const std::int64_t k = key(x[0] + d % 3 - 1, x[1] + d / 3 % 3 - 1, x[2] + d / 9 - 1);
+        for (auto it = std::lower_bound(fine_at.begin(), fine_at.end(), std::pair<std::int64_t, std::size_t>{k, 0});
+             it != fine_at.end() && it->first == k; ++it) {
+          const std::size_t a = find(c), b = find(nc + it->second);
           if (a != b) parent[std::max(a, b)] = std::min(a, b);
         }
       }
@@ -308,18 +320,21 @@ std::vector<TriangleMesh> level_pieces(const LevelCubes& cubes, const LevelCubes
   std::vector<TriangleMesh> out;
   const double cell = cubes.stride() * g.h;
   for (const auto& group : members) {
+    if (group.empty()) continue;
     std::vector<const TriangleMesh*> mc, mf;
     for (const std::size_t x : group) (x < nc ? mc : mf).push_back(x < nc ? &coarse[x] : &fine[x - nc]);
-    if (group.empty()) continue;
     // (as many pieces either way: the coarse lattice neither breaks a piece nor joins two)
     bool faithful = !mc.empty() && mc.size() == mf.size();
     if (faithful) {
+      std::vector<Bordered> bc, bf;
+      for (const TriangleMesh* m : mc) bc.push_back({m, border_edges(*m)});
+      for (const TriangleMesh* m : mf) bf.push_back({m, border_edges(*m)});
       SegmentCells coarse_border(g, cell, shortfall), fine_border(g, cell, shortfall);
-      for (const TriangleMesh* m : mc)
-        for (const auto& e : border_edges(*m)) coarse_border.add(m->V.row(e[0]).transpose(), m->V.row(e[1]).transpose());
-      for (const TriangleMesh* m : mf)
-        for (const auto& e : border_edges(*m)) fine_border.add(m->V.row(e[0]).transpose(), m->V.row(e[1]).transpose());
-      faithful = borders_near(mf, coarse_border, g.h) && borders_near(mc, fine_border, 0.5 * g.h, &g, tolerance);
+      for (const Bordered& m : bc)
+        for (const auto& e : m.border) coarse_border.add(m.mesh->V.row(e[0]).transpose(), m.mesh->V.row(e[1]).transpose());
+      for (const Bordered& m : bf)
+        for (const auto& e : m.border) fine_border.add(m.mesh->V.row(e[0]).transpose(), m.mesh->V.row(e[1]).transpose());
+      faithful = borders_near(bf, coarse_border, g.h) && borders_near(bc, fine_border, 0.5 * g.h, &g, tolerance);
     }
     // (a coarse piece with no fine piece near lies where the voxels' level set has no known
     // cube: beyond the band, outside the part)
