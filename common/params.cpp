@@ -1,6 +1,7 @@
 #include "params.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <sstream>
 #include <toml++/toml.h>
@@ -17,6 +18,14 @@ std::string number_text(double d) {
   s.precision(17);
   s << d;
   return s.str();
+}
+
+// The shortest text that reads back as `d` (std::to_chars' round-trip guarantee).
+std::string shortest_number_text(double d) {
+  if (std::isinf(d)) return d > 0 ? "inf" : "-inf";
+  char buffer[32];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, d).ptr;
+  return std::string(buffer, end);
 }
 
 // Converts a TOML node to a raw value; nullopt for what parameters cannot be.
@@ -128,6 +137,16 @@ std::string ParamSpec::range_text() const {
       return allow_none ? s + ", or \"none\"" : s;
     }
   }
+}
+
+std::string ParamSpec::default_text() const {
+  if (const auto* d = std::get_if<double>(&default_value)) return shortest_number_text(*d);
+  if (const auto* l = std::get_if<std::vector<double>>(&default_value)) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < l->size(); ++i) s += (i ? ", " : "") + shortest_number_text((*l)[i]);
+    return s + "]";
+  }
+  return param_text(default_value);
 }
 
 ParamSpec number_param(std::string key, double def, double min, double max, std::string unit, std::string help,

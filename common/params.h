@@ -3,6 +3,13 @@
 // `--set section.key=value` overrides, and per-stage specifications with types and ranges.
 // Every key is checked at start: an unknown key or a value outside its range is an
 // InputError naming the key and what is allowed.
+//
+// The specifications are the one home of each default, with its unit, range and help (as
+// PrusaSlicer's PrintConfig definitions): --help prints them, pipelines/default.toml repeats
+// them with comments for the reader, and the options structs' in-class values follow them;
+// tests/test_defaults.cpp checks both, key by key. A default derived from another key (the
+// string "none": e.g. fill.edge_mm is then process.step_over_mm) is said so in the help and
+// in the struct, whose in-class value is written as that derivation (process_defaults.h).
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -34,6 +41,9 @@ struct ParamSpec {
 
   std::string range_text() const;     // "(0, inf) mm", "one of heat, exact, height"
   std::string interval_text() const;  // "(0, inf)": min and max alone
+  // The default as --help shows it: TOML, numbers in their shortest exact form (0.05, not
+  // 0.050000000000000003 as the parameter text keeps them).
+  std::string default_text() const;
 };
 
 // Spec builders, so that a stage's parameter table reads as a table.

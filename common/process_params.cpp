@@ -1,19 +1,20 @@
 #include "process_params.h"
 
 #include "error.h"
+#include "process_defaults.h"
 
 namespace isolayer {
 
 const std::vector<ParamSpec>& process_param_specs() {
   static const std::vector<ParamSpec> specs = {
-      number_param("nozzle_mm", 1.0, 0.0, 10.0, "mm", "nozzle diameter", true),
-      number_param("step_over_mm", 1.0, 0.0, 10.0, "mm", "step-over s_d between neighbouring beads", true),
-      number_param("tau0_mm", 0.5, 0.0, 10.0, "mm", "initial layer thickness τ0 = Δδ0", true),
-      number_param("tau_min_mm", 0.3, 0.0, 10.0, "mm", "smallest printable thickness τ_l", true),
-      number_param("tau_max_mm", 1.0, 0.0, 10.0, "mm", "largest printable thickness τ_u (the step-over by default)",
+      number_param("nozzle_mm", process_defaults::nozzle_mm, 0.0, 10.0, "mm", "nozzle diameter", true),
+      number_param("step_over_mm", process_defaults::step_over_mm, 0.0, 10.0, "mm", "step-over s_d between neighbouring beads", true),
+      number_param("tau0_mm", process_defaults::tau0_mm, 0.0, 10.0, "mm", "initial layer thickness τ0 = Δδ0", true),
+      number_param("tau_min_mm", process_defaults::tau_min_mm, 0.0, 10.0, "mm", "smallest printable thickness τ_l", true),
+      number_param("tau_max_mm", process_defaults::tau_max_mm, 0.0, 10.0, "mm", "largest printable thickness τ_u (the step-over by default)",
                    true),
-      number_param("filament_diameter_mm", 1.75, 0.0, 10.0, "mm", "filament diameter (r_m is half of it)", true),
-      number_param("ht_threshold", 1.5, 0.0, 100.0, "", "largest acceptable HT ratio (Eq. 1)", true),
+      number_param("filament_diameter_mm", process_defaults::filament_diameter_mm, 0.0, 10.0, "mm", "filament diameter (r_m is half of it)", true),
+      number_param("ht_threshold", process_defaults::ht_threshold, 0.0, 100.0, "", "largest acceptable HT ratio (Eq. 1)", true),
   };
   return specs;
 }

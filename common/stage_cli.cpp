@@ -45,10 +45,18 @@ nlohmann::json params_json(const Params& p) {
   return j;
 }
 
+std::string section_help(const std::string& section, const std::vector<ParamSpec>& specs) {
+  std::string s = "\n[" + section + "] (--set " + section + ".KEY=VALUE):\n";
+  for (const auto& spec : specs)
+    s += "  " + spec.key + " = " + spec.default_text() + "    " + spec.help + "; " + spec.range_text() + "\n";
+  return s;
+}
+
+// Every section the stage reads, its own first: key = default, what it does, range and unit.
 std::string params_help(const StageProgram& program) {
-  std::string s = "\nParameters ([" + program.name + "] in the pipeline file, or --set " + program.name + ".KEY=VALUE):\n";
-  for (const auto& spec : program.params)
-    s += "  " + spec.key + " = " + param_text(spec.default_value) + "    " + spec.help + "; " + spec.range_text() + "\n";
+  std::string s = "\nParameters, in the pipeline file (-c) or given with --set; each shown with its default:\n" +
+                  section_help(program.name, program.params) + section_help(kProcessSection, process_param_specs());
+  for (const auto& [name, specs] : program.also_reads) s += section_help(name, specs);
   return s;
 }
 

@@ -27,6 +27,7 @@ isolayer_test(test_remeshing SOURCES test_remeshing.cpp LIBS isolayer_field isol
 isolayer_test(test_mesh_validation SOURCES test_mesh_validation.cpp LIBS isolayer_meshio)
 isolayer_test(test_bad_inputs SOURCES test_bad_inputs.cpp LIBS isolayer_meshio nlohmann_json::nlohmann_json)
 isolayer_test(test_bad_params SOURCES test_bad_params.cpp)
+isolayer_test(test_defaults SOURCES test_defaults.cpp LIBS isolayer_field isolayer_slice_decomposition isolayer_path isolayer_post isolayer_verify)
 isolayer_test(test_corruption SOURCES test_corruption.cpp LIBS isolayer_runner)
 isolayer_test(test_runner SOURCES test_runner.cpp LIBS isolayer_field_io isolayer_runner)
 

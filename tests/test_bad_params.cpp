@@ -38,12 +38,13 @@ std::vector<std::string> stage_names() {
   return names;
 }
 
-// "  key = default    help; range" lines after "Parameters (" in `isolayer-<stage> --help`.
+// "  key = default    help; range" lines of the stage's own "[stage] (...)" block in
+// `isolayer-<stage> --help` (the sections it also reads follow, each in its own block).
 std::vector<Key> keys_of(const std::string& stage) {
   const test::Run r = test::run_program("isolayer-" + stage, {"--help"});
   EXPECT_EQ(r.status, 0) << r.err;
   std::vector<Key> keys;
-  const auto at = r.out.find("\nParameters (");
+  const auto at = r.out.find("\n[" + stage + "] (");
   EXPECT_NE(at, std::string::npos) << stage << " --help lists no parameters:\n" << r.out;
   if (at == std::string::npos) return keys;
   std::size_t pos = r.out.find('\n', at + 1) + 1;
@@ -51,6 +52,7 @@ std::vector<Key> keys_of(const std::string& stage) {
     const std::size_t end = std::min(r.out.find('\n', pos), r.out.size());
     const std::string line = r.out.substr(pos, end - pos);
     pos = end + 1;
+    if (line.empty()) break;  // the end of the block
     const auto eq = line.find(" = "), gap = line.find("    ", line.find(" = ") + 3), semi = line.rfind("; ");
     if (line.rfind("  ", 0) != 0 || eq == std::string::npos || gap == std::string::npos || semi == std::string::npos)
       continue;
@@ -59,8 +61,8 @@ std::vector<Key> keys_of(const std::string& stage) {
   return keys;
 }
 
-// The keys of one section: a stage's own (from its --help), or [process] and [machine] (shared,
-// so in no stage's --help) from their specs, checked through the first stage and through path.
+// The keys of one section: a stage's own (from its --help), or [process] and [machine] (shared)
+// from their specs, checked through the first stage and through path.
 std::vector<Key> keys_in(const std::string& section) {
   std::vector<Key> keys;
   if (section == kProcessSection) {

@@ -1,8 +1,11 @@
 #pragma once
 // The part printed so far, as the slice stage needs it for thickness queries (Section 2.3,
-// Eq. 11; Fig. 11): the base S0 and every layer accepted so far, kept as an OpenVDB distance
-// grid that grows layer by layer (each new layer adds only its own narrow band), with the
-// index of the closest triangle per voxel so that a query can return the exact distance.
+// Eq. 11; Fig. 11) and post for its travels: the base S0 and every layer accepted so far, one
+// exact AABB tree per printed surface, and optionally (use_grid) an OpenVDB distance grid that
+// grows layer by layer (each new layer adds only its own narrow band), with the index of the
+// closest triangle per voxel so that a query near the surface starts from it. Both answer
+// with the same exact distance; the pipeline's default is the trees alone
+// (slice.thickness_queries = "trees", post.travel_queries = "trees").
 #include <Eigen/Core>
 #include <memory>
 
@@ -10,8 +13,11 @@
 
 namespace isolayer::part {
 
+// The kernel's own values, for direct use; the stages set every field from their parameters
+// (slice: slice.voxel_mm, default 2 process.tau_min_mm; slice.band_mm, default 4
+// process.tau0_mm; slice.thickness_queries; post: post.travel_voxel_mm, post.travel_queries).
 struct PrintedPartOptions {
-  double voxel_size = 0.15;  // mm; the default ties it to τ_l (half of it)
+  double voxel_size = 0.15;  // mm: the grid's voxel (use_grid)
   double band = 2.0;         // mm: the grid answers up to this; beyond it a tree search does
   // false: no grid, every query answered by the per-surface AABB trees (the same exact
   // distances; cheaper where only few points are queried per surface, as for HT alone).

@@ -7,6 +7,7 @@
 
 #include "iso_contour.h"
 #include "patches.h"
+#include "process_defaults.h"
 
 namespace isolayer::contours {
 
@@ -35,7 +36,7 @@ LayerBelow layer_below(const IsoContour& contour, const std::vector<LayerPatch>&
 double mean_thickness(const IsoContour& contour, double interval, const LayerBelow& below);
 
 struct LevelChoiceOptions {
-  double target_thickness = 0.5;  // τ0 = Δδ0
+  double target_thickness = process_defaults::tau0_mm;  // τ0 = Δδ0, mm (process.tau0_mm)
   double tolerance = 0.01;        // |τ̄ - τ0| <= tolerance · τ0 ends the search
   int max_iterations = 12;
 };

@@ -1,5 +1,5 @@
 # The field stage: algorithm library, artefact I/O, thin main.
-add_library(isolayer_field STATIC field.cpp base_region.cpp mesh_preparation.cpp remesh_check.cpp exact_geodesics.cpp)
+add_library(isolayer_field STATIC field.cpp field_params.cpp base_region.cpp mesh_preparation.cpp remesh_check.cpp exact_geodesics.cpp)
 target_include_directories(isolayer_field PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isolayer_field PUBLIC isolayer_common isolayer_meshio)
 

@@ -12,6 +12,7 @@
 #include "heat_geodesics.h"
 #include "mesh.h"
 #include "mesh_preparation.h"
+#include "process_defaults.h"
 
 namespace isolayer::field {
 
@@ -25,8 +26,8 @@ struct FieldOptions {
   // The part's size is checked for a unit mistake (issue 17): lower than one layer, a base
   // narrower than two beads, or beyond build_volume_mm is refused, with the scale that would
   // make it printable, unless check_size is false.
-  double min_height_mm = 0.3;  // one layer: process.tau_min_mm
-  double min_base_mm = 2.0;    // two beads: 2 process.step_over_mm (no ring inside the outer one below)
+  double min_height_mm = process_defaults::tau_min_mm;    // one layer: process.tau_min_mm
+  double min_base_mm = 2 * process_defaults::step_over_mm;  // two beads: 2 process.step_over_mm (no ring inside the outer one below)
   bool check_size = true;
   BaseOptions base;
   RemeshMode remesh = RemeshMode::Auto;

@@ -8,6 +8,7 @@
 
 #include "base_region.h"
 #include "mesh.h"
+#include "process_defaults.h"
 
 namespace isolayer::field {
 
@@ -20,7 +21,7 @@ TriangleMesh transformed(const TriangleMesh& mesh, const Eigen::Matrix4d& transf
 TriangleMesh cut_below(const TriangleMesh& mesh, double cut_z, const std::string& what);
 
 struct RemeshOptions {
-  double target_edge = 1.0;  // mm
+  double target_edge = process_defaults::step_over_mm;  // mm; field.remesh_edge_mm, whose default "none" is process.step_over_mm
   double max_aspect = 8.0;   // a face whose longest edge / shortest height exceeds this is remeshed
   double max_edge_factor = 4.0;  // and so is one with an edge longer than this × target_edge
   int iterations = 3;

@@ -7,6 +7,7 @@
 #include "flatten.h"
 #include "pca.h"
 #include "planar_mesh.h"
+#include "process_defaults.h"
 #include "spline.h"
 
 namespace isolayer::fill {
@@ -14,8 +15,9 @@ namespace isolayer::fill {
 enum class TriangulationMethod { DelaunayRefinement, AdvancingFront };
 
 struct FillOptions {
-  double target_edge = 1.0;        // mm, tied to the step-over
-  double max_chordal_error = 0.05;  // ε0, mm
+  // mm; fill.edge_mm, whose default "none" is process.step_over_mm
+  double target_edge = process_defaults::step_over_mm;
+  double max_chordal_error = 0.05;  // ε0, mm (fill.chordal_error_mm)
   TriangulationMethod method = TriangulationMethod::DelaunayRefinement;
 };
 

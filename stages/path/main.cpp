@@ -15,6 +15,7 @@
 #include "parallel_each.h"
 #include "path.h"
 #include "path_io.h"
+#include "path_params.h"
 #include "slice_io.h"
 #include "stage_cli.h"
 #include "surface_trees.h"
@@ -22,46 +23,6 @@
 using namespace isolayer;
 
 namespace {
-
-std::vector<ParamSpec> path_params() {
-  return {
-      number_param("spacing_mm", 0.5, 0.0, 100.0, "mm", "largest distance between consecutive points of a stroke", true),
-      optional_number_param("link_max_mm", 0.0, 100.0, "mm",
-                            "longest ring-to-ring transition printed instead of a travel (default: 2 process.step_over_mm)", true),
-      optional_number_param("seam_shift_mm", 0.0, 1000.0, "mm",
-                            "arc by which each ring's start moves along from the previous ring's end (default: process.step_over_mm)"),
-      integer_param("smoothing_points", 2, 0, 50, "axes averaged either side of a point (Fig. 15: 2)"),
-      number_param("heat_time_factor", 1.0, 0.0, 100.0, "", "heat method diffusion time t = factor · h² for the in-layer distance", true),
-      optional_number_param("max_tilt_deg", 0.0, 180.0, "deg",
-                            "largest nozzle-axis tilt from vertical (default: what machine.tilt_limits_deg reach, either "
-                            "sign): axes beyond it are steered back within it and within the HT cone acos(1 / "
-                            "process.ht_threshold) about q' -> q, or refused with an error naming the point",
-                            true),
-      bool_param("head_clearance", true,
-                 "choose each axis for head clearance: where the machine's printhead ([machine]) would meet material "
-                 "printed before the layer patch or the plate, the nearest axis inside the HT cone about q' -> q that keeps it clear"),
-      integer_param("axis_candidates", 60, 1, 100000, "supported axes tried per point whose head is not clear"),
-  };
-}
-
-path::PathOptions options_from(const StageContext& ctx, const machine::Machine& m) {
-  path::PathOptions o;
-  o.step_over = ctx.process.number("step_over_mm");
-  o.tau_min = ctx.process.number("tau_min_mm");
-  o.tau_max = ctx.process.number("tau_max_mm");
-  o.filament_diameter = ctx.process.number("filament_diameter_mm");
-  o.smoothing_half_window = static_cast<int>(ctx.params.integer("smoothing_points"));
-  o.order.spacing = ctx.params.number("spacing_mm");
-  o.order.link_max = ctx.params.optional_number("link_max_mm").value_or(2 * o.step_over);
-  o.order.seam_shift = ctx.params.optional_number("seam_shift_mm").value_or(o.step_over);
-  o.geodesics.time_factor = ctx.params.number("heat_time_factor");
-  const auto max_tilt = ctx.params.optional_number("max_tilt_deg");
-  o.axis_cone.max_tilt = max_tilt ? *max_tilt * M_PI / 180 : m.table.max_tilt();
-  o.axis_cone.max_off_support = std::acos(std::min(1.0, 1 / ctx.process.number("ht_threshold")));  // HT <= 1: along q' -> q only
-  o.axis_candidates = static_cast<int>(ctx.params.integer("axis_candidates"));
-  return o;
-}
-
 
 // Where the nozzle is taken to come from for a patch: a point circling the patch's centroid
 // by the golden angle from one print position to the next, so that the outer rings' seams
@@ -151,8 +112,7 @@ nlohmann::json report(const std::vector<path::PatchStatistics>& st, const path::
 void run(const StageContext& ctx) {
   const slice::SliceLayers layers = slice::read_slice_layers(ctx.inputs.at(0));
   const machine::Machine m = machine::machine_from(ctx.also.at(machine::kMachineSection));
-  const path::PathOptions o = options_from(ctx, m);
-  if (!(o.tau_min < o.tau_max)) throw InputError("process.tau_min_mm must be below process.tau_max_mm");
+  const path::PathOptions o = path::options_from(ctx.params, ctx.process, m);
   const std::size_t n = layers.meshes.size();
   // Print order: by order position, then by patch index (stable for equal positions).
   std::vector<std::size_t> by_order(n);
@@ -217,5 +177,5 @@ void run(const StageContext& ctx) {
 int main(int argc, char** argv) {
   return stage_main(argc, argv,
                     {"path", "Contour-parallel multi-axis toolpaths with nozzle axes and material feed (Section 3, Eq. 12)",
-                     {"SLICE.h5"}, path_params(), run, {{machine::kMachineSection, machine::machine_param_specs()}}});
+                     {"SLICE.h5"}, path::param_specs(), run, {{machine::kMachineSection, machine::machine_param_specs()}}});
 }

@@ -10,6 +10,7 @@
 #include "head_clearance.h"
 #include "mesh.h"
 #include "orientation.h"
+#include "process_defaults.h"
 #include "ring_order.h"
 #include "ring_coverage.h"
 #include "rings.h"
@@ -18,10 +19,10 @@
 namespace isolayer::path {
 
 struct PathOptions {
-  double step_over = 1.0;           // s_d
-  double tau_min = 0.3;             // τ_l
-  double tau_max = 1.0;             // τ_u: thicker points are printed in passes
-  double filament_diameter = 1.75;  // 2 r_m (Eq. 12)
+  double step_over = process_defaults::step_over_mm;  // s_d, mm
+  double tau_min = process_defaults::tau_min_mm;      // τ_l, mm
+  double tau_max = process_defaults::tau_max_mm;      // τ_u, mm: thicker points are printed in passes
+  double filament_diameter = process_defaults::filament_diameter_mm;  // 2 r_m (Eq. 12), mm
   int smoothing_half_window = 2;    // Fig. 15: two before, two after
   AxisCone axis_cone;               // the axes the machine reaches and the HT cone about q' -> q
   int axis_candidates = 60;         // supported axes tried per point whose head is not clear (besides q' -> q)

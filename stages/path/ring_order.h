@@ -10,13 +10,17 @@
 #include <vector>
 
 #include "rings.h"
+#include "process_defaults.h"
 
 namespace isolayer::path {
 
 struct RingOrderOptions {
   double spacing = 0.5;     // mm: the largest distance between consecutive points of a stroke
-  double link_max = 2.0;    // mm: the longest ring-to-ring transition printed instead of a travel
-  double seam_shift = 1.0;  // mm of arc along the next ring
+  // mm: the longest ring-to-ring transition printed instead of a travel; path.link_max_mm,
+  // whose default "none" is 2 process.step_over_mm
+  double link_max = 2 * process_defaults::step_over_mm;
+  // mm of arc along the next ring; path.seam_shift_mm, whose default "none" is process.step_over_mm
+  double seam_shift = process_defaults::step_over_mm;
 };
 
 // A continuous stroke: points with the carried vector, and which segments are links.

@@ -8,6 +8,7 @@
 
 #include "heat_geodesics.h"
 #include "mesh.h"
+#include "process_defaults.h"
 
 namespace isolayer::path {
 
@@ -22,7 +23,7 @@ struct Ring {
 };
 
 struct RingOptions {
-  double step_over = 1.0;  // s_d, mm
+  double step_over = process_defaults::step_over_mm;  // s_d, mm
   HeatGeodesicsOptions geodesics{.intrinsic_delaunay = true};
 };
 

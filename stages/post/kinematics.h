@@ -21,14 +21,16 @@ struct MachineOptions {
   Eigen::Vector3d tilt_center = Eigen::Vector3d::Zero();
   Eigen::Vector3d rotary_center = Eigen::Vector3d::Zero();
   std::string letters = "XYZBC";  // X Y Z, tilt, rotary, as the controller names them
-  // Limits on the values the controller sees (after the direction signs), rad and mm.
-  double tilt_min = -1.5707963267948966, tilt_max = 1.5707963267948966;
-  double rotary_min = -1e9, rotary_max = 1e9;
-  Eigen::Vector3d linear_min = Eigen::Vector3d::Constant(-1e9), linear_max = Eigen::Vector3d::Constant(1e9);
+  // Limits on the values the controller sees (after the direction signs), rad and mm: those
+  // of machine.tilt_limits_deg (±120°), machine.rotary_limits_deg (±36000°) and
+  // machine.linear_limits_mm (±1000 mm).
+  double tilt_min = -2.0943951023931953, tilt_max = 2.0943951023931953;
+  double rotary_min = -628.31853071795865, rotary_max = 628.31853071795865;
+  Eigen::Vector3d linear_min = Eigen::Vector3d::Constant(-1000), linear_max = Eigen::Vector3d::Constant(1000);
   int tilt_direction = 1, rotary_direction = 1;  // +1, or -1 where the machine turns the other way
   // Within this angle of vertical the rotary axis is held (its angle is ill-defined there and
   // would spin): the axis is then reproduced to within this angle.
-  double singular_angle = 0.017453292519943295;  // 1°
+  double singular_angle = 0.017453292519943295;  // rad: 1° (machine.singular_deg)
 };
 
 // What the controller is told: linear axes (mm) and the tilt and rotary values (rad, signs

@@ -44,8 +44,7 @@ void warn_unresolved(const post::TravelStats& t) {
 
 void run(const StageContext& ctx) {
   const machine::Machine m = machine::machine_from(ctx.also.at(machine::kMachineSection));
-  post::PostOptions o = post::options_from(ctx.params, m);
-  o.travel.bead_width = ctx.process.number("step_over_mm");  // the strands of sub-layer passes
+  const post::PostOptions o = post::options_from(ctx.params, ctx.process, m);
   const path::Toolpath toolpath = path::read_toolpath(ctx.inputs.at(0));
   const slice::SliceLayers layers = slice::read_slice_layers(ctx.inputs.at(1));
   const post::PrinterFiles files = post::make_printer_files(toolpath, layers.meshes, o, header_lines(ctx));

@@ -58,9 +58,10 @@ std::vector<ParamSpec> param_specs() {
   };
 }
 
-PostOptions options_from(const Params& p, const machine::Machine& machine) {
+PostOptions options_from(const Params& p, const Params& process, const machine::Machine& machine) {
   PostOptions o;
   TravelOptions& t = o.travel;
+  t.bead_width = process.number("step_over_mm");  // the strands of sub-layer passes
   t.print_feed = p.number("print_feed_mm_min");
   t.retract_mm = p.number("retract_mm");
   t.retract_feed = p.number("retract_feed_mm_min");

@@ -18,15 +18,18 @@ std::vector<ParamSpec> param_specs();
 struct PostOptions {
   TravelOptions travel;
   GStarSetup setup;
-  double travel_feed = 6000;               // mm/min, for the time estimate and the machine file
-  std::optional<MachineCodeOptions> machine;  // none: no machine file
-  std::string kinematics;                  // "bc", "ac" or "none": names print.<kinematics>.gcode
+  double travel_feed = 6000;               // mm/min (post.travel_feed_mm_min), for the time estimate and the machine file
+  // none: no machine file (machine.kinematics = "none"); the default is the bc-table preset's
+  std::optional<MachineCodeOptions> machine = MachineCodeOptions{};
+  std::string kinematics = "bc";           // "bc", "ac" or "none": names print.<kinematics>.gcode
   bool replay = true;                      // check the machine file by forward kinematics
 };
 
 // @param post    the [post] parameters
+// @param process the [process] parameters: s_d, the strand width of sub-layer passes
 // @param machine the machine ([machine]): its table is the machine file's, its head the travels'
-// @throw InputError for values that the ranges alone cannot rule out
-PostOptions options_from(const Params& post, const machine::Machine& machine);
+// @throw InputError for values that the ranges alone cannot rule out (post.max_lift_mm below
+//        post.lift_mm)
+PostOptions options_from(const Params& post, const Params& process, const machine::Machine& machine);
 
 }  // namespace isolayer::post

@@ -4,13 +4,15 @@
 // keeps travels short; E accumulated from each point's ΔE (Eq. 12); and between two strokes
 // a travel that retracts the filament, lifts along the nozzle axis, moves clear of the
 // printed part, comes down along the new axis and unretracts. Every transit is checked
-// against a distance grid of what has been printed (grown patch by patch) and lifted
-// higher where it would come closer than the clearance.
+// against what has been printed (grown patch by patch: the printed part's per-surface AABB
+// trees, or with post.travel_queries = "grid" its distance grid as well; the same exact
+// distances) and lifted higher where it would come closer than the clearance.
 #include <optional>
 #include <vector>
 
 #include "machine.h"
 #include "printhead.h"
+#include "process_defaults.h"
 
 #include "gstar_code.h"
 #include "travel_search.h"
@@ -26,13 +28,13 @@ struct TravelOptions {
   double lift_mm = 2.0;        // first lift along the nozzle axis
   double max_lift_mm = 32.0;   // lifts double up to this; beyond, the travel goes over the top
   double clearance_mm = 1.0;   // smallest distance a transit keeps from printed material
-  double bead_width = 1.0;     // s_d (process.step_over_mm): strand width of the sub-layer passes (Fig. 18)
-  double voxel_mm = 1.0;       // of the travel-check grid (coarser than the slice stage's; distances stay exact)
+  double bead_width = process_defaults::step_over_mm;  // s_d (process.step_over_mm), mm: strand width of the sub-layer passes (Fig. 18)
+  double voxel_mm = 1.0;       // mm, of the travel-check grid (use_grid; coarser than the slice stage's; distances stay exact)
   // The printed part's per-surface AABB trees alone answer the checks (a travel samples few
   // points per patch, so building each patch's narrow band would cost more than it saves);
   // true: the distance grid as well. Both give the same exact distances.
   bool use_grid = false;
-  double sample_mm = 0.5;      // spacing of the checked points along a transit; below 2 clearances, a
+  double sample_mm = 0.5;      // mm, spacing of the checked points along a transit (min(voxel_mm, clearance_mm) / 2); below 2 clearances, a
                                // transit through a surface has a sample within half a spacing of it
   RouteSearchOptions search;   // for the transits that no lift and not the route over the top clears
   // The machine's printhead: every leg of a route (beyond the first lift_mm of lift and
@@ -40,7 +42,7 @@ struct TravelOptions {
   // against the printed part and the plate; none: the tip alone.
   std::optional<machine::HeadChecker> head;
   machine::BuildPlate plate;
-  double sweep_tolerance = 0.25;  // mm
+  double sweep_tolerance = 0.25;  // mm (machine.sweep_tolerance_mm)
 };
 
 // A travel for which no clear route was found: it goes over the top regardless.

@@ -11,6 +11,7 @@
 #include "field.h"
 #include "fill.h"
 #include "printed_part.h"
+#include "process_defaults.h"
 #include "volume_field.h"
 
 namespace isolayer::slice {
@@ -25,14 +26,19 @@ struct DecompositionOptions {
   VolumeFieldOptions volume;  // LayerMethod::Volume
   contours::LevelChoiceOptions choice;  // Eq. 10
   fill::FillOptions fill;
-  double tau_min = 0.3;   // τ_l
-  double tau_max = 1.0;   // τ_u: thicker than this needs sub-layer passes (Fig. 18)
+  double tau_min = process_defaults::tau_min_mm;  // τ_l, mm
+  double tau_max = process_defaults::tau_max_mm;  // τ_u, mm: thicker than this needs sub-layer passes (Fig. 18)
   int max_rectifications = 6;
-  double outside_tolerance = 0.1;  // layer vertices farther outside the part are clipped
+  double outside_tolerance = 0.1;  // mm: layer vertices farther outside the part are clipped
   // Largest share of a layer patch's area that may be cut away (under printed material, or
   // thinner than τ_l where Eq. 11 cannot rectify the level); more is an error.
   double max_trimmed_share = 0.05;
-  part::PrintedPartOptions grid;
+  // The thickness queries (Eq. 11): slice.voxel_mm, whose default "none" is 2 process.tau_min_mm
+  // (measured on the bunny: the same thicknesses as τ_l in half the time); slice.band_mm,
+  // whose default "none" is 4 process.tau0_mm; slice.thickness_queries = "trees" (no grid).
+  part::PrintedPartOptions grid{.voxel_size = 2 * process_defaults::tau_min_mm,
+                                .band = 4 * process_defaults::tau0_mm,
+                                .use_grid = false};
   // Planar mode (the baseline of Fig. 27): the field is the height and every interval is
   // this, with no Eq. 10 or Eq. 11. 0: curved mode.
   double fixed_interval = 0;

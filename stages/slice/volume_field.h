@@ -19,11 +19,13 @@
 #include <vector>
 
 #include "mesh.h"
+#include "process_defaults.h"
 
 namespace isolayer::slice {
 
 struct VolumeFieldOptions {
-  double voxel = 0.3;    // mm: node spacing h; the default ties it to τ_l
+  // mm: node spacing h; slice.volume_voxel_mm, whose default "none" is process.tau_min_mm
+  double voxel = process_defaults::tau_min_mm;
   int outside_band = 3;  // voxels: how far the field is extended outside the part
   bool second_order = true;  // the second-order update where two upwind nodes are known (else first order only)
 };

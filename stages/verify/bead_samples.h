@@ -10,17 +10,18 @@
 
 #include "gstar_code.h"
 #include "printhead.h"
+#include "process_defaults.h"
 
 namespace isolayer::verify {
 
 struct SamplingOptions {
-  double bead_width = 1.0;         // s_d, mm
-  double filament_diameter = 1.75; // 2 r_m, mm
+  double bead_width = process_defaults::step_over_mm;  // s_d, mm
+  double filament_diameter = process_defaults::filament_diameter_mm;  // 2 r_m, mm
   double spacing = 0.5;            // longest sample along a print move, mm
   // Along a print move, the head is checked against every bead sample printed before it but
   // the bead it is laying: the samples within this path length behind the move's start (and
   // the move's own). Travels are checked against everything printed before them.
-  double laying_mm = 1.0;
+  double laying_mm = process_defaults::step_over_mm;  // s_d
 };
 
 // One `;LAYER:` block of the G*-code: a layer patch or a sub-layer pass (Fig. 18).

@@ -27,6 +27,7 @@
 #include "bead_support.h"
 #include "machine.h"
 #include "mesh.h"
+#include "process_defaults.h"
 #include "voxel_grid.h"
 
 namespace isolayer::verify {
@@ -50,9 +51,9 @@ struct VerifyOptions {
   std::size_t max_voxels = 200'000'000;
   double reach = 0.25;              // mm: an interior point this close to a bead (max-norm, in whole voxels) is covered
   double outside_tolerance = 0.25;  // mm: a bead centre farther than this outside the part is outside; at least 0.87 voxel
-  double ht_threshold = 1.5;        // Eq. 1
+  double ht_threshold = process_defaults::ht_threshold;  // Eq. 1
   double support_tolerance = 0.05;  // mm the support cone reaches deeper than the bead is thick (SupportCone)
-  double planar_layer = 0.5;        // τ0 of the planar baseline, mm; 0: none
+  double planar_layer = process_defaults::tau0_mm;  // τ0 of the planar baseline, mm; 0: none
   double planar_cell = 0.1;         // the planar baseline's column cells, mm
   machine::Printhead head;           // the machine's
   machine::HeadCheckOptions check;   // collision tolerance and resolution

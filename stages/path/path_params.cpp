@@ -1,0 +1,50 @@
+#include "path_params.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "error.h"
+
+namespace isolayer::path {
+
+std::vector<ParamSpec> param_specs() {
+  return {
+      number_param("spacing_mm", 0.5, 0.0, 100.0, "mm", "largest distance between consecutive points of a stroke", true),
+      optional_number_param("link_max_mm", 0.0, 100.0, "mm",
+                            "longest ring-to-ring transition printed instead of a travel (default: 2 process.step_over_mm)", true),
+      optional_number_param("seam_shift_mm", 0.0, 1000.0, "mm",
+                            "arc by which each ring's start moves along from the previous ring's end (default: process.step_over_mm)"),
+      integer_param("smoothing_points", 2, 0, 50, "axes averaged either side of a point (Fig. 15: 2)"),
+      number_param("heat_time_factor", 1.0, 0.0, 100.0, "", "heat method diffusion time t = factor · h² for the in-layer distance", true),
+      optional_number_param("max_tilt_deg", 0.0, 180.0, "deg",
+                            "largest nozzle-axis tilt from vertical (default: what machine.tilt_limits_deg reach, either "
+                            "sign): axes beyond it are steered back within it and within the HT cone acos(1 / "
+                            "process.ht_threshold) about q' -> q, or refused with an error naming the point",
+                            true),
+      bool_param("head_clearance", true,
+                 "choose each axis for head clearance: where the machine's printhead ([machine]) would meet material "
+                 "printed before the layer patch or the plate, the nearest axis inside the HT cone about q' -> q that keeps it clear"),
+      integer_param("axis_candidates", 60, 1, 100000, "supported axes tried per point whose head is not clear"),
+  };
+}
+
+PathOptions options_from(const Params& p, const Params& process, const machine::Machine& m) {
+  PathOptions o;
+  o.step_over = process.number("step_over_mm");
+  o.tau_min = process.number("tau_min_mm");
+  o.tau_max = process.number("tau_max_mm");
+  o.filament_diameter = process.number("filament_diameter_mm");
+  o.smoothing_half_window = static_cast<int>(p.integer("smoothing_points"));
+  o.order.spacing = p.number("spacing_mm");
+  o.order.link_max = p.optional_number("link_max_mm").value_or(2 * o.step_over);
+  o.order.seam_shift = p.optional_number("seam_shift_mm").value_or(o.step_over);
+  o.geodesics.time_factor = p.number("heat_time_factor");
+  const auto max_tilt = p.optional_number("max_tilt_deg");
+  o.axis_cone.max_tilt = max_tilt ? *max_tilt * M_PI / 180 : m.table.max_tilt();
+  o.axis_cone.max_off_support = std::acos(std::min(1.0, 1 / process.number("ht_threshold")));  // HT <= 1: along q' -> q only
+  o.axis_candidates = static_cast<int>(p.integer("axis_candidates"));
+  if (!(o.tau_min < o.tau_max)) throw InputError("process.tau_min_mm must be below process.tau_max_mm");
+  return o;
+}
+
+}  // namespace isolayer::path
