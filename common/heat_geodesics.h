@@ -34,6 +34,8 @@ struct HeatGeodesicsOptions {
 // Distance from every vertex to the nearest source vertex along the surface; exactly 0 on
 // the sources. The mesh must be connected to the sources. Both solves share one symbolic
 // factorisation (the same sparsity pattern), each is factorised once.
+// @throw std::invalid_argument when `sources` is empty
+// @throw std::runtime_error when a factorisation fails (a degenerate mesh)
 Eigen::VectorXd heat_geodesics(const TriangleMesh& mesh, const std::vector<int>& sources,
                                const HeatGeodesicsOptions& options = {});
 

@@ -7,7 +7,8 @@ namespace isolayer {
 
 const std::vector<ParamSpec>& process_param_specs() {
   static const std::vector<ParamSpec> specs = {
-      number_param("nozzle_mm", process_defaults::nozzle_mm, 0.0, 10.0, "mm", "nozzle diameter", true),
+      number_param("nozzle_mm", process_defaults::nozzle_mm, 0.0, 10.0, "mm",
+                   "nozzle diameter, recorded with the plan (no stage reads it: the bead width is step_over_mm)", true),
       number_param("step_over_mm", process_defaults::step_over_mm, 0.0, 10.0, "mm", "step-over s_d between neighbouring beads", true),
       number_param("tau0_mm", process_defaults::tau0_mm, 0.0, 10.0, "mm", "initial layer thickness τ0 = Δδ0", true),
       number_param("tau_min_mm", process_defaults::tau_min_mm, 0.0, 10.0, "mm", "smallest printable thickness τ_l", true),

@@ -12,6 +12,8 @@ inline constexpr const char* kProcessSection = "process";
 const std::vector<ParamSpec>& process_param_specs();
 
 // Resolves [process] and checks the relations between its values (τ_l ≤ τ0 ≤ τ_u).
+// The defaults are process_defaults.h's.
+// @throw InputError naming config.source and the key: unknown, out of range, or τ0 outside [τ_l, τ_u]
 Params resolve_process_params(const PipelineConfig& config);
 
 }  // namespace isolayer

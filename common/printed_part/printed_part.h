@@ -33,6 +33,7 @@ struct Thickness {
 
 class PrintedPart {
  public:
+  // @throw std::invalid_argument when options.voxel_size or options.band is not positive
   explicit PrintedPart(const PrintedPartOptions& options);
   ~PrintedPart();
   PrintedPart(const PrintedPart&) = delete;
@@ -41,6 +42,9 @@ class PrintedPart {
   // Adds a printed surface: its triangles, and per triangle the unit normal pointing to the
   // side that is not yet printed (towards growth). The grid is updated with this surface's
   // narrow band only, never rebuilt.
+  // @throw std::invalid_argument when growth_normals does not hold one normal per face, a face
+  //        refers to a vertex the surface lacks, or a vertex or normal is not finite
+  // @throw std::length_error when the part outgrows the 32-bit triangle indices
   void add_surface(const TriangleMesh& surface, const Points3& growth_normals);
 
   // Trilinear sample of the grid (unsigned; about half a voxel off near the surface).
@@ -48,6 +52,7 @@ class PrintedPart {
   // The exact distance to the nearest printed triangle, found through the closest-triangle
   // indices stored in the voxel containing p and its neighbours, or, outside the band, by
   // the per-surface AABB trees; signed by the side of that triangle (negative below it).
+  // @throw std::invalid_argument for a non-finite point
   Thickness exact_distance(const Eigen::Vector3d& p) const;
 
   std::size_t triangle_count() const;

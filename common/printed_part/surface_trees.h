@@ -31,6 +31,8 @@ using Box3 = Eigen::AlignedBox3d;  // empty when default-constructed
 // axis of the centroids, up to 4 triangles per leaf).
 class TriangleHierarchy {
  public:
+  // @throw std::invalid_argument for a surface without triangles
+  // @throw std::length_error beyond 2^30 triangles
   TriangleHierarchy(const TriangleMesh& surface, std::int64_t first_index);
   const Box3& box() const { return nodes_.front().box; }
   // Replaces `best` by a nearer triangle of this surface (at equal distance, by one of smaller

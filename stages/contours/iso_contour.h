@@ -44,6 +44,7 @@ struct IsoContour {
 // depends only on the mesh and the values.
 // Loop components are left unset (-1): assign_components fills them in, for the contours
 // that are kept (the level search extracts many that are not).
+// @throw std::runtime_error when the mesh is not manifold or not closed along the level
 IsoContour iso_contour(const TriangleMesh& mesh, const MeshEdges& edges, const Eigen::VectorXd& values,
                        const Points3& vertex_normals, double level);
 

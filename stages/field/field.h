@@ -21,7 +21,7 @@ enum class RemeshMode { Auto, Always, Never };
 struct FieldOptions {
   std::array<double, 3> rotate_deg{0, 0, 0};
   double scale = 1.0;
-  std::optional<double> cut_base_z;  // in the rotated and scaled frame, before the base moves to z = 0
+  std::optional<double> cut_base_z;  // mm, in the rotated and scaled frame, before the base moves to z = 0
   std::array<double, 3> build_volume_mm{400, 400, 400};
   // The part's size is checked for a unit mistake (issue 17): lower than one layer, a base
   // narrower than two beads, or beyond build_volume_mm is refused, with the scale that would
@@ -49,7 +49,11 @@ struct FieldResult {
   std::vector<std::string> notes;    // what was done to the mesh, one line each
 };
 
-// `what` names the input in error messages (the file name).
+// @param input the validated solid, mm
+// @param what  names the input in error messages (the file name)
+// @throw InputError (prefixed by `what`) for a part that fails the size check (check_size),
+//        a base cut that misses the part, or no face lying flat on the build plate (find_base)
+// @throw std::runtime_error when the geodesic field comes out non-finite (a solver failure)
 FieldResult compute_field(const TriangleMesh& input, const FieldOptions& options, const std::string& what);
 
 // The vertices of S0 (sources of δ*), in increasing order.

@@ -12,6 +12,8 @@ void write_field(const std::filesystem::path& path, const FieldResult& field, co
 
 // Reads and validates field.h5 (schema and checksums). The remesh report and notes are not
 // read back; everything a later stage computes with is.
+// @throw InputError naming the file and the problem: missing, not HDF5, another artefact, a
+//        dataset missing, misshapen or failing its checksum, an unknown field method
 FieldResult read_field(const std::filesystem::path& path);
 
 }  // namespace isolayer::field

@@ -9,7 +9,8 @@
 namespace isolayer::field {
 
 enum class FieldMethod { Heat, Exact, Height };
-FieldMethod field_method(const std::string& name);  // "heat" | "exact" | "height"
+// @throw std::invalid_argument for a name other than "heat", "exact" or "height"
+FieldMethod field_method(const std::string& name);
 std::string field_method_name(FieldMethod m);
 
 // Exact polyhedral geodesic distance to the source vertices (CGAL Surface_mesh_shortest_path,

@@ -6,7 +6,7 @@
 namespace isolayer::fill {
 
 struct AdvancingFrontOptions {
-  double target_edge = 1.0;  // length of the edges the front creates, mm
+  double target_edge = 1.0;  // length of the edges the front creates, mm (FillOptions::target_edge in the fill stage)
   bool delaunay_flips = true;  // make the result Delaunay (boundary edges kept)
 };
 

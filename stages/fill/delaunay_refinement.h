@@ -6,12 +6,13 @@
 namespace isolayer::fill {
 
 struct DelaunayRefinementOptions {
-  double target_edge = 1.0;  // upper bound on edge length
+  double target_edge = 1.0;  // mm: upper bound on edge length (FillOptions::target_edge in the fill stage)
   double shape_bound = 0.125;  // CGAL's B = 1/(4 sin² α): 0.125 bounds the smallest angle α at 20.7°
 };
 
 // Refinement may split polygon edges (to keep triangles well shaped next to them): the
 // new vertices are listed after the polygon's own with their boundary_source (loop, edge, t).
+// @throw std::runtime_error when the polygon has repeated points or a hole's edge is lost
 PlanarMesh delaunay_refinement(const PolygonWithHoles& polygon, const DelaunayRefinementOptions& options);
 
 }  // namespace isolayer::fill

@@ -31,8 +31,10 @@ struct FilledPatch {
   double chordal_error = 0;        // largest over the patch's loops
 };
 
-// `loops`: the patch's contour loops, outer first. `contour_dp`: the contour patch's d_p,
+// `loops`: the patch's contour loops (mm), outer first. `contour_dp`: the contour patch's d_p,
 // whose sign is kept so that layers face the same way as their contours.
+// @throw std::runtime_error when resampling cannot bring a loop's chordal error under
+//        options.max_chordal_error, or when the triangulation fails (delaunay_refinement.h)
 FilledPatch fill_patch(const std::vector<Points3>& loops, const Eigen::Vector3d& contour_dp, const FillOptions& options);
 
 }  // namespace isolayer::fill

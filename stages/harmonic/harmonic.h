@@ -12,6 +12,7 @@ namespace isolayer::harmonic {
 
 // `position`: per vertex, the fixed 3D point where on_boundary, ignored elsewhere. One
 // sparse Cholesky factorisation serves the three coordinates (Eq. 9's 3 × m unknowns).
+// @throw std::runtime_error when the Laplacian cannot be factorised (a degenerate mesh)
 TriangleMesh harmonic_layer(const fill::PlanarMesh& planar, const Points3& position, const std::vector<bool>& on_boundary);
 
 }  // namespace isolayer::harmonic

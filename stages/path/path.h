@@ -70,6 +70,7 @@ std::vector<Pass> plan_patch(const LayerPatchView& patch, const Eigen::Vector3d&
                              PatchStatistics* statistics = nullptr);
 
 // Eq. 12: the filament ΔE = s_d τ Δs / (π r_m²) of each segment, τ the mean of its ends'.
+// @param step_over s_d, mm; @param filament_diameter 2 r_m, mm
 void assign_extrusion(Stroke& stroke, double step_over, double filament_diameter);
 
 }  // namespace isolayer::path

@@ -31,11 +31,14 @@ struct RawStroke {
 };
 
 // The strokes of one patch, starting nearest to `start` (where the nozzle comes from).
+// @throw std::logic_error when a ring has no parent at the level below (rings.h builds them so)
 std::vector<RawStroke> order_rings(const std::vector<Ring>& rings, const Eigen::Vector3d& start,
                                    const RingOrderOptions& options);
 
 // Inserts points on the chords so that no segment is longer than `spacing` (the ring is the
 // piecewise-linear level set of the linearly interpolated field, so the chords are exact).
+// @param spacing mm
+// @throw std::invalid_argument when spacing is not positive
 void densify(RawStroke& stroke, double spacing);
 
 }  // namespace isolayer::path

@@ -16,8 +16,8 @@ namespace isolayer::post {
 struct FreeSpace {
   // Unsigned distance to the printed material (infinity where nothing is printed).
   std::function<double(const Eigen::Vector3d&)> distance;
-  double clearance = 1.0;
-  double sample_mm = 0.5;  // spacing of the checked points along a segment
+  double clearance = 1.0;   // mm
+  double sample_mm = 0.5;  // spacing of the checked points along a segment, mm
 
   bool free(const Eigen::Vector3d& p) const { return distance(p) >= clearance; }
   // Every sampled point of the segment, both ends included, is free.

@@ -1,9 +1,10 @@
 #pragma once
 // Section 2.3's procedure Curved_Layer_Decomposition: from the base upwards, each next level
 // from Eq. 10, its layer built through the contours, fill and harmonic libraries, its true
-// minimum thickness measured against everything printed so far (an OpenVDB grid that grows
-// layer by layer), and the interval rectified by Eq. 11 while the thickness is below τ_l or
-// the layer dips into printed material (Fig. 11).
+// minimum thickness measured against everything printed so far (common/printed_part: exact
+// per-surface AABB trees, by default alone; with slice.thickness_queries = "grid" an OpenVDB
+// grid that grows layer by layer answers first), and the interval rectified by Eq. 11 while
+// the thickness is below τ_l or the layer dips into printed material (Fig. 11).
 #include <vector>
 
 #include "clip_to_solid.h"
@@ -94,6 +95,7 @@ struct Decomposition {
 
 // @param field the part, δ* and its base (mm); LayerMethod::Volume uses the part and its base only
 // @param solid the part, to clip layers that leave it
+// @param options slice_params.h's options_from makes them from the pipeline's sections
 // @throw InputError naming the level and patch where more than options.max_trimmed_share of a
 // patch would be cut away, or where the decomposition would end below part of the part.
 Decomposition decompose(const field::FieldResult& field, const harmonic::SolidClipper& solid,

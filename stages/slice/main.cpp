@@ -1,5 +1,5 @@
 // isolayer-slice field.h5 -o slice.h5: Section 2.3's Curved_Layer_Decomposition with Eq. 11
-// rectification against an OpenVDB grid of the printed part, and the same analysis on planar
+// rectification against the printed part's exact distances, and the same analysis on planar
 // layers (δ = z, equal spacing, as many layers) for the HT comparison of Fig. 27.
 #include "clip_to_solid.h"
 #include "contours_params.h"

@@ -114,7 +114,7 @@ double enclosed_volume(const TriangleMesh& surface);
 // (bead_support.h): within HT·τ of the edge and acos(1 / HT) of the axis (Eq. 1), the radius
 // `tolerance` more (the G*-code's rounding of E, and flat boxes standing for a curved layer).
 struct SupportCone {
-  double ht = 1.5;          // Eq. 1's threshold
+  double ht = process_defaults::ht_threshold;  // Eq. 1's threshold, a ratio
   double tolerance = 0.05;  // mm
   CappedCone below(const Eigen::Vector3d& edge, const Eigen::Vector3d& down, double thickness) const;
 };
