@@ -25,6 +25,9 @@ std::vector<ParamSpec> param_specs() {
                  "choose each axis for head clearance: where the machine's printhead ([machine]) would meet material "
                  "printed before the layer patch or the plate, the nearest axis inside the HT cone about q' -> q that keeps it clear"),
       integer_param("axis_candidates", 60, 1, 100000, "supported axes tried per point whose head is not clear"),
+      bool_param("thin_walls", true,
+                 "a layer patch narrower than two beads (but half a bead or more) is printed by one ring at half its width, "
+                 "its flow matched to the patch's area; false: the paper's rings at s_d/2, 3 s_d/2, ... only"),
   };
 }
 
@@ -39,6 +42,7 @@ PathOptions options_from(const Params& p, const Params& process, const machine::
   o.order.link_max = p.optional_number("link_max_mm").value_or(2 * o.step_over);
   o.order.seam_shift = p.optional_number("seam_shift_mm").value_or(o.step_over);
   o.geodesics.time_factor = p.number("heat_time_factor");
+  o.thin_walls = p.boolean("thin_walls");
   const auto max_tilt = p.optional_number("max_tilt_deg");
   o.axis_cone.max_tilt = max_tilt ? *max_tilt * M_PI / 180 : m.table.max_tilt();
   o.axis_cone.max_off_support = std::acos(std::min(1.0, 1 / process.number("ht_threshold")));  // HT <= 1: along q' -> q only
