@@ -24,6 +24,7 @@ field::FieldResult field_of(const TriangleMesh& m) {
 
 slice::DecompositionOptions options(double tau_min) {
   slice::DecompositionOptions o;
+  o.method = slice::LayerMethod::Surface;  // the paper's layers, which these tests are about
   o.choice.target_thickness = 0.5;
   o.tau_min = tau_min;
   o.tau_max = 1.0;

@@ -6,7 +6,7 @@
 namespace isolayer::fill {
 
 struct DelaunayRefinementOptions {
-  double target_edge = 1.0;  // upper bound on edge length
+  double target_edge = 1.0;  // mm: upper bound on edge length (FillOptions::target_edge in the fill stage)
   double shape_bound = 0.125;  // CGAL's B = sin² α: 0.125 bounds the smallest angle α at 20.7°
 };
 

@@ -7,6 +7,7 @@
 #include "flatten.h"
 #include "pca.h"
 #include "planar_mesh.h"
+#include "process_defaults.h"
 #include "spline.h"
 
 namespace isolayer::fill {
@@ -14,8 +15,9 @@ namespace isolayer::fill {
 enum class TriangulationMethod { DelaunayRefinement, AdvancingFront };
 
 struct FillOptions {
-  double target_edge = 1.0;        // mm, tied to the step-over
-  double max_chordal_error = 0.05;  // ε0, mm
+  // mm; fill.edge_mm, whose default "none" is process.step_over_mm
+  double target_edge = process_defaults::step_over_mm;
+  double max_chordal_error = 0.05;  // ε0, mm (fill.chordal_error_mm)
   TriangulationMethod method = TriangulationMethod::DelaunayRefinement;
 };
 
@@ -29,8 +31,10 @@ struct FilledPatch {
   double chordal_error = 0;        // largest over the patch's loops
 };
 
-// `loops`: the patch's contour loops, outer first. `contour_dp`: the contour patch's d_p,
+// `loops`: the patch's contour loops (mm), outer first. `contour_dp`: the contour patch's d_p,
 // whose sign is kept so that layers face the same way as their contours.
+// @throw std::runtime_error when resampling cannot bring a loop's chordal error under
+//        options.max_chordal_error, or when the triangulation fails (delaunay_refinement.h)
 FilledPatch fill_patch(const std::vector<Points3>& loops, const Eigen::Vector3d& contour_dp, const FillOptions& options);
 
 }  // namespace isolayer::fill
