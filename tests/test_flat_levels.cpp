@@ -13,6 +13,7 @@
 #include "flat_levels.h"
 #include "mesh_geometry.h"
 #include "shapes.h"
+#include "volume_decomposition.h"
 
 using namespace isolayer;
 
@@ -56,17 +57,10 @@ TEST(FlatLevels, StopsKeepTheLargerOfTwoCloseOnesAndNoneByTheEnds) {
 }
 
 TEST(FlatLevels, VolumeLayersEndOnAStepInsteadOfLosingTheSlabBelowIt) {
-  field::FieldOptions fo;
-  fo.remesh = field::RemeshMode::Never;
   const double step = 6.3;  // uniform 0.5 mm levels would lie at 6.0 and 6.5
-  const auto f = field::compute_field(stepped_cylinder(step), fo, "test");
-  const harmonic::SolidClipper solid(f.mesh);
-  slice::DecompositionOptions o;
-  o.method = slice::LayerMethod::Volume;
-  o.volume.voxel = 0.3;
-  o.tau_min = 0.3;
-  o.tau_max = 1.0;
-  const auto d = slice::decompose(f, solid, o);
+  const test::VolumeLayers v = test::volume_layers(stepped_cylinder(step));
+  const slice::Decomposition& d = v.layers;
+  const slice::DecompositionOptions& o = v.options;
   EXPECT_EQ(d.flat_levels, 1u);
   for (const auto& l : d.levels) {
     EXPECT_GE(l.interval, o.tau_min);

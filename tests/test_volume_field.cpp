@@ -15,6 +15,7 @@
 #include "mesh_geometry.h"
 #include "shapes.h"
 #include "volume_field.h"
+#include "volume_decomposition.h"
 #include "volume_layers.h"
 
 using namespace isolayer;
@@ -138,16 +139,8 @@ TEST(VolumeField, InAZigZagPrismItMatchesTheExactGeodesicWithinAVoxel) {
 }
 
 TEST(VolumeField, DecompositionOfACylinderIsEvenLayersAtTheInterval) {
-  field::FieldOptions fo;
-  fo.remesh = field::RemeshMode::Never;
-  const auto f = field::compute_field(test::cylinder(8, 10, 64, 20), fo, "test");
-  const harmonic::SolidClipper solid(f.mesh);
-  slice::DecompositionOptions o;
-  o.method = slice::LayerMethod::Volume;
-  o.volume.voxel = 0.3;
-  o.tau_min = 0.3;
-  o.tau_max = 1.0;
-  const auto d = slice::decompose(f, solid, o);
+  const test::VolumeLayers v = test::volume_layers(test::cylinder(8, 10, 64, 20));
+  const slice::Decomposition& d = v.layers;
   EXPECT_EQ(d.method, slice::LayerMethod::Volume);
   ASSERT_EQ(d.levels.size(), 20u);  // 10 mm in τ0 = 0.5 steps
   EXPECT_EQ(d.intersections, 0u);
