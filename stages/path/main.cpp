@@ -16,6 +16,7 @@
 #include "path.h"
 #include "path_io.h"
 #include "path_params.h"
+#include "point_text.h"
 #include "slice_io.h"
 #include "stage_cli.h"
 #include "surface_trees.h"
@@ -72,9 +73,8 @@ std::string clearance_report(const std::vector<path::PatchStatistics>& st, bool 
   return std::to_string(t.unresolved.size()) + " of " + std::to_string(t.checked) +
              " points have no supported nozzle axis keeping the head clear; the first: layer " + std::to_string(u.order) +
              ", patch " + std::to_string(u.patch) + ", pass " + std::to_string(u.pass) + "/" + std::to_string(u.pass_count) +
-             ", stroke " + std::to_string(u.stroke) + ", point " + std::to_string(u.point) + " at (" +
-             std::to_string(u.position.x()) + ", " + std::to_string(u.position.y()) + ", " + std::to_string(u.position.z()) +
-         "), hitting " + (u.hit == path::HeadHit::plate ? "the plate" : "printed material");
+             ", stroke " + std::to_string(u.stroke) + ", point " + std::to_string(u.point) + " at " +
+             point_text(u.position) + ", hitting " + (u.hit == path::HeadHit::plate ? "the plate" : "printed material");
 }
 
 nlohmann::json report(const std::vector<path::PatchStatistics>& st, const path::Toolpath& tp) {
@@ -137,8 +137,7 @@ std::string narrow_report(const std::vector<path::PatchStatistics>& st, const sl
   return std::to_string(count) + " layer patches narrower than one bead (process.step_over_mm = " +
          std::to_string(step_over) + ") are not printed, " + std::to_string(area) + " mm² in all; the largest: layer " +
          std::to_string(layers.order[i]) + ", patch " + std::to_string(i) + ", " + std::to_string(l.area) + " mm², " +
-         std::to_string(l.width) + " mm wide at (" + std::to_string(l.widest.x()) + ", " + std::to_string(l.widest.y()) +
-         ", " + std::to_string(l.widest.z()) + ")";
+         std::to_string(l.width) + " mm wide at " + point_text(l.widest);
 }
 
 void run(const StageContext& ctx) {

@@ -9,6 +9,7 @@
 #include "mesh_geometry.h"
 #include "midpoint_subdivision.h"
 #include "orientation.h"
+#include "point_text.h"
 
 namespace isolayer::path {
 
@@ -70,10 +71,6 @@ void add_pass_strokes(const std::vector<PointPlan>& points, int j, int n, Pass& 
 
 double degrees(double rad) { return rad * 180 / M_PI; }
 
-std::string position(const Vec3& q) {
-  return "(" + std::to_string(q.x()) + ", " + std::to_string(q.y()) + ", " + std::to_string(q.z()) + ")";
-}
-
 // Inside the innermost ring the rings leave, by design, up to s_d uncovered to the ridge (the
 // next level is not reached); the distance's own error adds to that (measured at most 1.16 s_d
 // on the 642 patches of the bunny, kitten and y_branch on surface layers and the bunny on volume
@@ -88,7 +85,7 @@ void check_coverage(const LayerPatchView& patch, const std::vector<Ring>& rings,
   if (c.within(limit)) return;
   const Vec3 q = patch.mesh->V.row(c.vertex).transpose();
   throw InputError("layer " + std::to_string(patch.order) + " (δ = " + std::to_string(patch.delta) + " mm), patch " +
-                   std::to_string(patch.index) + ": the rings leave a hole at " + position(q) + ", " +
+                   std::to_string(patch.index) + ": the rings leave a hole at " + point_text(q) + ", " +
                    (std::isfinite(c.farthest) ? std::to_string(c.farthest) + " mm" : "more than " + std::to_string(3 * step_over) + " mm") +
                    " from every ring and the patch boundary, beyond 1.5 s_d = " + std::to_string(limit) +
                    " mm (the in-layer distance from the boundary is wrong there)");
@@ -107,8 +104,7 @@ void steer_axes(Stroke& s, const std::vector<Vec3>& raw_axes, const Pass& pass, 
         throw InputError("layer " + std::to_string(pass.order) + " (δ = " + std::to_string(pass.delta) + " mm), patch " +
                          std::to_string(pass.patch) + ", pass " + std::to_string(pass.pass) + "/" +
                          std::to_string(pass.pass_count) + ", stroke " + std::to_string(stroke) + ", point " +
-                         std::to_string(i) + " at (" + std::to_string(q.x()) + ", " + std::to_string(q.y()) + ", " +
-                         std::to_string(q.z()) + "): the nozzle axis tilts " + std::to_string(degrees(tilt)) +
+                         std::to_string(i) + " at " + point_text(q) + ": the nozzle axis tilts " + std::to_string(degrees(tilt)) +
                          "° from vertical, beyond path.max_tilt_deg = " + std::to_string(degrees(cone.max_tilt)) +
                          "°, and no axis within it lies within " + std::to_string(degrees(cone.max_off_support)) +
                          "° of q' -> q (which tilts " + std::to_string(degrees(angle_between(raw_axes[i], Vec3::UnitZ()))) +

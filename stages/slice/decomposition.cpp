@@ -20,6 +20,7 @@
 #include "log.h"
 #include "mesh_geometry.h"
 #include "parallel_each.h"
+#include "point_text.h"
 #include "volume_layers.h"
 
 namespace isolayer::slice {
@@ -278,9 +279,8 @@ void check_nothing_left(const field::FieldResult& field, const Eigen::VectorXd& 
   const auto far = std::max_element(distance.begin(), distance.end());  // the first of equals: deterministic
   if (far == distance.end() || *far <= tolerance) return;
   const Eigen::Index v = above[static_cast<std::size_t>(far - distance.begin())];
-  const Eigen::RowVector3d p = field.mesh.V.row(v);
-  throw InputError("the decomposition ends below part of the part: " + why + ", but the part's vertex at (" +
-                   std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " + std::to_string(p.z()) + ") lies " +
+  throw InputError("the decomposition ends below part of the part: " + why + ", but the part's vertex at " +
+                   point_text(field.mesh.V.row(v).transpose()) + " lies " +
                    std::to_string(*far) + " mm from everything printed (more than τ_u = " + std::to_string(tolerance) + " mm)" +
                    (hint ? hint(v) : std::string()));
 }
