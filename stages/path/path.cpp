@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -116,20 +117,23 @@ void steer_axes(Stroke& s, const std::vector<Vec3>& raw_axes, const Pass& pass, 
   }
 }
 
-// A layer patch with what the rings are made from: the offset q - q' per vertex, the boundary
-// flags and the distance from the boundary.
-struct PatchGeometry {
+// A layer patch subdivided for its rings (thin walls): the mesh, the offset q - q' per vertex
+// interpolated onto it, and its border's vertices.
+struct FinePatch {
   TriangleMesh mesh;
   Points3 offset;
   std::vector<bool> on_boundary;
-  Eigen::VectorXd distance;
 };
 
-PatchGeometry subdivided(const PatchGeometry& g, const HeatGeodesicsOptions& geodesics) {
-  const Subdivision s = midpoint_subdivision(g.mesh);
-  PatchGeometry out{s.mesh, s.interpolate(g.offset), boundary_vertices(s.mesh), {}};
-  out.distance = boundary_distance(out.mesh, out.on_boundary, geodesics);
-  return out;
+FinePatch subdivided(const TriangleMesh& mesh, const Points3& offset, int times) {
+  FinePatch f{mesh, offset, {}};
+  for (int i = 0; i < times; ++i) {
+    const Subdivision s = midpoint_subdivision(f.mesh);
+    f.offset = s.interpolate(f.offset);
+    f.mesh = s.mesh;
+  }
+  f.on_boundary = boundary_vertices(f.mesh);
+  return f;
 }
 
 }  // namespace
@@ -153,20 +157,23 @@ std::vector<Pass> plan_patch(const LayerPatchView& patch, const Vec3& start, con
   if (patch.support->rows() != patch.mesh->V.rows() || patch.on_boundary->size() != std::size_t(patch.mesh->V.rows()))
     throw std::invalid_argument("plan_patch: patch " + std::to_string(patch.index) +
                                 ": per-vertex data does not match the mesh");
-  PatchGeometry g{*patch.mesh, patch.mesh->V - *patch.support, *patch.on_boundary, {}};
-  g.distance = boundary_distance(g.mesh, g.on_boundary, o.geodesics);
+  Points3 offset = patch.mesh->V - *patch.support;
+  Eigen::VectorXd distance = boundary_distance(*patch.mesh, *patch.on_boundary, o.geodesics);
   // A patch under two beads wide is meshed about one triangle across (the layer edge is s_d):
   // its distance from the boundary has hardly an interior vertex to rise at, and its level sets
   // break into islands (tests/data/remesh/thin_wall.off's 1 mm wall: a ring in 10-20 pieces
-  // per layer). Two midpoint subdivisions give it four rows across.
-  if (o.thin_walls && g.distance.maxCoeff() < o.step_over)
-    for (int i = 0; i < 2; ++i) g = subdivided(g, o.geodesics);
-  const TriangleMesh& mesh = g.mesh;
-  const Points3& offset = g.offset;
-  const Eigen::VectorXd& distance = g.distance;
-  LayerPatchView fine = patch;
-  fine.mesh = &g.mesh;
-  fine.on_boundary = &g.on_boundary;
+  // per layer). Two midpoint subdivisions give it four rows across; the rings and their
+  // coverage check are then made on that mesh.
+  std::optional<FinePatch> fine;
+  LayerPatchView view = patch;
+  if (o.thin_walls && distance.maxCoeff() < o.step_over) {
+    fine = subdivided(*patch.mesh, offset, 2);
+    offset = fine->offset;
+    distance = boundary_distance(fine->mesh, fine->on_boundary, o.geodesics);
+    view.mesh = &fine->mesh;
+    view.on_boundary = &fine->on_boundary;
+  }
+  const TriangleMesh& mesh = *view.mesh;
   Eigen::Index widest = 0;
   const double half_width = distance.maxCoeff(&widest);
   st.width = 2 * half_width;
@@ -189,7 +196,7 @@ std::vector<Pass> plan_patch(const LayerPatchView& patch, const Vec3& start, con
       for (std::size_t i = 0; i < r.points.size(); ++i) length += (r.points[(i + 1) % r.points.size()] - r.points[i]).norm();
     st.bead_width = std::min(o.step_over, st.area / length);
   }
-  check_coverage(fine, ring_list, o.step_over, st);
+  check_coverage(view, ring_list, o.step_over, st);
   const std::vector<RawStroke> raw = order_rings(ring_list, start, o.order);
 
   std::vector<std::vector<PointPlan>> planned;
