@@ -273,6 +273,25 @@ TEST(GStar, OneLayerDiskParsedBackEqualsTheToolpath) {
   EXPECT_NEAR(plan.stats.filament_mm, e, 1e-9);
 }
 
+// A thin-wall pass's bead width (path's Pass::bead_width) goes into a ;WIDTH: line after its
+// ;LAYER: line and back; passes at s_d write none. A ;WIDTH: line elsewhere is refused.
+TEST(GStar, ThinWallWidthRoundTripsThroughItsWidthLine) {
+  path::Toolpath tp;
+  tp.passes.push_back(disk_pass(8, 0.5, 0));
+  tp.passes.push_back(disk_pass(8, 1.0, 0));
+  tp.passes[1].order = 1, tp.passes[1].patch = 1, tp.passes[1].bead_width = 0.4375;
+  const MovePlan plan = plan_moves(tp, {rectangle(-9, 9, -9, 9, 0.5), rectangle(-9, 9, -9, 9, 1.0)}, TravelOptions{});
+  const std::string text = write_gstar(plan.moves, GStarSetup{});
+  EXPECT_NE(text.find("\n;LAYER:1 DELTA:1.0000 PATCH:1 PASS:1/1\n;WIDTH:0.4375\n"), std::string::npos);
+  EXPECT_EQ(text.find(";WIDTH:", text.find(";WIDTH:") + 1), std::string::npos);  // one
+  std::vector<double> widths;
+  for (const Move& m : parse_gstar(text, "print.gcode"))
+    if (m.kind == Move::Kind::Layer) widths.push_back(m.layer.width);
+  EXPECT_EQ(widths, (std::vector<double>{0.0, 0.4375}));
+  for (const char* bad : {";WIDTH:0.5\n;LAYER:0 DELTA:0.5 PATCH:0 PASS:1/1\n", ";LAYER:0 DELTA:0.5 PATCH:0 PASS:1/1\n;WIDTH:-1\n"})
+    EXPECT_THROW(parse_gstar(bad, "bad.gcode"), InputError) << bad;
+}
+
 TEST(GStar, BadLinesNameTheFileAndLine) {
   try {
     parse_gstar(";LAYER:0 DELTA:0.5 PATCH:0 PASS:1/1\nG1 X1 Y2 Zx I0 J0 K0 E1 F100\n", "bad.gcode");
@@ -885,6 +904,20 @@ TEST(RunSummary, TellsLayersHtPathFilamentAndTime) {
   EXPECT_EQ(lines[2], "path: 128519 mm, 437517 points, 169 passes");
   EXPECT_EQ(lines[3], "filament: 39.90 m (96.0 cm³); estimated print time 1 h 51 min; print.gcode");
   EXPECT_TRUE(run::summary_lines(nlohmann::json::object()).empty());
+}
+
+// Patches narrower than a bead are warned of where they add up to a bead's footprint (path's
+// "warn"), with the figures path.narrow_patches holds.
+TEST(RunSummary, WarnsOfPatchesNarrowerThanABead) {
+  auto report = nlohmann::json::parse(R"({"path": {"length_mm": 5968, "points": 20195, "passes": 11,
+    "narrow_patches": {"count": 29, "area_mm2": 539.89, "warn": true,
+                       "largest": {"layer": 13, "patch": 13, "area_mm2": 19.1, "width_mm": 0.58, "position_mm": [11.7, -0.2, 7.0]}}}})");
+  auto lines = run::summary_lines(report);
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[1], "warning: 29 layer patches narrower than one bead are not printed (539.9 mm²; the largest 19.1 mm² at "
+                      "layer 13): path.narrow_patches in report.json");
+  report["path"]["narrow_patches"]["warn"] = false;  // a crest smaller than s_d²
+  EXPECT_EQ(run::summary_lines(report).size(), 1u);
 }
 
 // The summary says plainly when curved layers are no better than planar ones, and gives the

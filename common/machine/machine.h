@@ -35,7 +35,7 @@ struct BuildPlate {
   double distance(const Eigen::Vector3d& p) const;
 };
 
-// The tilting-rotary table, as post's kinematics (stages/post/kinematics.h) takes it.
+// The tilting-rotary table, as post's kinematics (common/machine/kinematics.h) takes it.
 struct TableAxes {
   std::string kinematics = "bc";  // "bc", "ac", or "none": no machine file
   std::string tilt_letter = "B", rotary_letter = "C";

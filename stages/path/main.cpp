@@ -16,6 +16,8 @@
 #include "parallel_each.h"
 #include "path.h"
 #include "path_io.h"
+#include "path_params.h"
+#include "point_text.h"
 #include "slice_io.h"
 #include "stage_cli.h"
 #include "surface_trees.h"
@@ -23,46 +25,6 @@
 using namespace isolayer;
 
 namespace {
-
-std::vector<ParamSpec> path_params() {
-  return {
-      number_param("spacing_mm", 0.5, 0.0, 100.0, "mm", "largest distance between consecutive points of a stroke", true),
-      optional_number_param("link_max_mm", 0.0, 100.0, "mm",
-                            "longest ring-to-ring transition printed instead of a travel (default: 2 process.step_over_mm)", true),
-      optional_number_param("seam_shift_mm", 0.0, 1000.0, "mm",
-                            "arc by which each ring's start moves along from the previous ring's end (default: process.step_over_mm)"),
-      integer_param("smoothing_points", 2, 0, 50, "axes averaged either side of a point (Fig. 15: 2)"),
-      number_param("heat_time_factor", 1.0, 0.0, 100.0, "", "heat method diffusion time t = factor · h² for the in-layer distance", true),
-      optional_number_param("max_tilt_deg", 0.0, 180.0, "deg",
-                            "largest nozzle-axis tilt from vertical (default: what machine.tilt_limits_deg reach, either "
-                            "sign): axes beyond it are steered back within it and within the HT cone acos(1 / "
-                            "process.ht_threshold) about q' -> q, or refused with an error naming the point",
-                            true),
-      bool_param("head_clearance", true,
-                 "choose each axis for head clearance: where the machine's printhead ([machine]) would meet material "
-                 "printed before the layer patch or the plate, the nearest axis inside the HT cone about q' -> q that keeps it clear"),
-      integer_param("axis_candidates", 60, 1, 100000, "supported axes tried per point whose head is not clear"),
-  };
-}
-
-path::PathOptions options_from(const StageContext& ctx, const machine::Machine& m) {
-  path::PathOptions o;
-  o.step_over = ctx.process.number("step_over_mm");
-  o.tau_min = ctx.process.number("tau_min_mm");
-  o.tau_max = ctx.process.number("tau_max_mm");
-  o.filament_diameter = ctx.process.number("filament_diameter_mm");
-  o.smoothing_half_window = static_cast<int>(ctx.params.integer("smoothing_points"));
-  o.order.spacing = ctx.params.number("spacing_mm");
-  o.order.link_max = ctx.params.optional_number("link_max_mm").value_or(2 * o.step_over);
-  o.order.seam_shift = ctx.params.optional_number("seam_shift_mm").value_or(o.step_over);
-  o.geodesics.time_factor = ctx.params.number("heat_time_factor");
-  const auto max_tilt = ctx.params.optional_number("max_tilt_deg");
-  o.axis_cone.max_tilt = max_tilt ? *max_tilt * M_PI / 180 : m.table.max_tilt();
-  o.axis_cone.max_off_support = std::acos(std::min(1.0, 1 / ctx.process.number("ht_threshold")));  // HT <= 1: along q' -> q only
-  o.axis_candidates = static_cast<int>(ctx.params.integer("axis_candidates"));
-  return o;
-}
-
 
 // Where the nozzle is taken to come from for a patch: a point circling the patch's centroid
 // by the golden angle from one print position to the next, so that the outer rings' seams
@@ -112,14 +74,15 @@ std::string clearance_report(const std::vector<path::PatchStatistics>& st, bool 
   return std::to_string(t.unresolved.size()) + " of " + std::to_string(t.checked) +
              " points have no supported nozzle axis keeping the head clear; the first: layer " + std::to_string(u.order) +
              ", patch " + std::to_string(u.patch) + ", pass " + std::to_string(u.pass) + "/" + std::to_string(u.pass_count) +
-             ", stroke " + std::to_string(u.stroke) + ", point " + std::to_string(u.point) + " at (" +
-             std::to_string(u.position.x()) + ", " + std::to_string(u.position.y()) + ", " + std::to_string(u.position.z()) +
-         "), hitting " + (u.hit == path::HeadHit::plate ? "the plate" : "printed material");
+             ", stroke " + std::to_string(u.stroke) + ", point " + std::to_string(u.point) + " at " +
+             point_text(u.position) + ", hitting " + (u.hit == path::HeadHit::plate ? "the plate" : "printed material");
 }
 
 nlohmann::json report(const std::vector<path::PatchStatistics>& st, const path::Toolpath& tp) {
   path::PatchStatistics t;
+  std::size_t thin_walls = 0;
   for (const auto& s : st) {
+    thin_walls += s.thin_wall;
     t.points += s.points, t.strokes += s.strokes, t.links += s.links, t.rings += s.rings;
     t.thickness_in_bounds += s.thickness_in_bounds, t.degenerate_axes += s.degenerate_axes, t.length += s.length;
     t.steered_axes += s.steered_axes;
@@ -144,16 +107,44 @@ nlohmann::json report(const std::vector<path::PatchStatistics>& st, const path::
                {"degenerate_axes", t.degenerate_axes},
                {"steered_axes", t.steered_axes},
                {"max_ring_gap_mm", t.ring_gap},
+               {"thin_wall_patches", thin_walls},
                {"max_tilt_deg", t.max_tilt * deg},
                {"max_axis_turn_deg", {{"raw", t.max_turn_raw * deg}, {"smoothed", t.max_turn_smoothed * deg}}}};
   return j;
 }
 
+// The patches narrower than one bead (no ring, so not printed): report.json's
+// path.narrow_patches, and the warning line (empty when there are none).
+std::string narrow_report(const std::vector<path::PatchStatistics>& st, const slice::SliceLayers& layers,
+                          const std::vector<std::size_t>& by_order, double step_over, nlohmann::json& j) {
+  std::size_t count = 0, largest = 0;
+  double area = 0;
+  for (std::size_t k = 0; k < st.size(); ++k) {
+    if (!st[k].narrow) continue;
+    if (count == 0 || st[k].area > st[largest].area) largest = k;
+    ++count;
+    area += st[k].area;
+  }
+  nlohmann::json n = {{"count", count}, {"area_mm2", area}, {"warn", area >= step_over * step_over}};
+  if (count == 0) {
+    j["path"]["narrow_patches"] = n;
+    return {};
+  }
+  const path::PatchStatistics& l = st[largest];
+  const std::size_t i = by_order[largest];
+  n["largest"] = {{"layer", layers.order[i]}, {"patch", i}, {"area_mm2", l.area}, {"width_mm", l.width},
+                  {"position_mm", {l.widest.x(), l.widest.y(), l.widest.z()}}};
+  j["path"]["narrow_patches"] = n;
+  return std::to_string(count) + " layer patches narrower than one bead (process.step_over_mm = " +
+         std::to_string(step_over) + ") are not printed, " + std::to_string(area) + " mm² in all; the largest: layer " +
+         std::to_string(layers.order[i]) + ", patch " + std::to_string(i) + ", " + std::to_string(l.area) + " mm², " +
+         std::to_string(l.width) + " mm wide at " + point_text(l.widest);
+}
+
 void run(const StageContext& ctx) {
   const slice::SliceLayers layers = slice::read_slice_layers(ctx.inputs.at(0));
   const machine::Machine m = machine::machine_from(ctx.also.at(machine::kMachineSection));
-  const path::PathOptions o = options_from(ctx, m);
-  if (!(o.tau_min < o.tau_max)) throw InputError("process.tau_min_mm must be below process.tau_max_mm");
+  const path::PathOptions o = path::options_from(ctx.params, ctx.process, m);
   const std::size_t n = layers.meshes.size();
   // Print order: by order position, then by patch index (stable for equal positions).
   std::vector<std::size_t> by_order(n);
@@ -203,9 +194,14 @@ void run(const StageContext& ctx) {
     for (auto& p : passes) tp.passes.push_back(std::move(p));
   nlohmann::json j = report(stats, tp);
   const std::string unresolved = clearance_report(stats, clearance, m.accept_collisions, j);
+  const std::string narrow = narrow_report(stats, layers, by_order, o.step_over, j);
   log_line(std::to_string(tp.passes.size()) + " passes, " + std::to_string(j["path"]["strokes"].get<std::size_t>()) +
            " strokes, " + std::to_string(j["path"]["points"].get<std::size_t>()) + " points, " +
            std::to_string(static_cast<long>(j["path"]["length_mm"].get<double>())) + " mm");
+  // Crests smaller than one bead's square footprint (s_d²) are below what a bead resolves: in
+  // report.json, not warned of.
+  if (j["path"]["narrow_patches"]["warn"].get<bool>())
+    log_line("warning: " + narrow);
   path::write_path(ctx.output, tp, j.dump(), ctx.provenance());
   if (unresolved.empty()) return;
   if (m.accept_collisions) {
@@ -221,5 +217,5 @@ void run(const StageContext& ctx) {
 int main(int argc, char** argv) {
   return stage_main(argc, argv,
                     {"path", "Contour-parallel multi-axis toolpaths with nozzle axes and material feed (Section 3, Eq. 12)",
-                     {"SLICE.h5"}, path_params(), run, {{machine::kMachineSection, machine::machine_param_specs()}}});
+                     {"SLICE.h5"}, path::param_specs(), run, {{machine::kMachineSection, machine::machine_param_specs()}}});
 }

@@ -2,11 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "error.h"
+#include "mesh_geometry.h"
+#include "midpoint_subdivision.h"
 #include "orientation.h"
+#include "point_text.h"
 
 namespace isolayer::path {
 
@@ -68,10 +72,6 @@ void add_pass_strokes(const std::vector<PointPlan>& points, int j, int n, Pass& 
 
 double degrees(double rad) { return rad * 180 / M_PI; }
 
-std::string position(const Vec3& q) {
-  return "(" + std::to_string(q.x()) + ", " + std::to_string(q.y()) + ", " + std::to_string(q.z()) + ")";
-}
-
 // Inside the innermost ring the rings leave, by design, up to s_d uncovered to the ridge (the
 // next level is not reached); the distance's own error adds to that (measured at most 1.16 s_d
 // on the 642 patches of the bunny, kitten and y_branch on surface layers and the bunny on volume
@@ -86,7 +86,7 @@ void check_coverage(const LayerPatchView& patch, const std::vector<Ring>& rings,
   if (c.within(limit)) return;
   const Vec3 q = patch.mesh->V.row(c.vertex).transpose();
   throw InputError("layer " + std::to_string(patch.order) + " (δ = " + std::to_string(patch.delta) + " mm), patch " +
-                   std::to_string(patch.index) + ": the rings leave a hole at " + position(q) + ", " +
+                   std::to_string(patch.index) + ": the rings leave a hole at " + point_text(q) + ", " +
                    (std::isfinite(c.farthest) ? std::to_string(c.farthest) + " mm" : "more than " + std::to_string(3 * step_over) + " mm") +
                    " from every ring and the patch boundary, beyond 1.5 s_d = " + std::to_string(limit) +
                    " mm (the in-layer distance from the boundary is wrong there)");
@@ -105,8 +105,7 @@ void steer_axes(Stroke& s, const std::vector<Vec3>& raw_axes, const Pass& pass, 
         throw InputError("layer " + std::to_string(pass.order) + " (δ = " + std::to_string(pass.delta) + " mm), patch " +
                          std::to_string(pass.patch) + ", pass " + std::to_string(pass.pass) + "/" +
                          std::to_string(pass.pass_count) + ", stroke " + std::to_string(stroke) + ", point " +
-                         std::to_string(i) + " at (" + std::to_string(q.x()) + ", " + std::to_string(q.y()) + ", " +
-                         std::to_string(q.z()) + "): the nozzle axis tilts " + std::to_string(degrees(tilt)) +
+                         std::to_string(i) + " at " + point_text(q) + ": the nozzle axis tilts " + std::to_string(degrees(tilt)) +
                          "° from vertical, beyond path.max_tilt_deg = " + std::to_string(degrees(cone.max_tilt)) +
                          "°, and no axis within it lies within " + std::to_string(degrees(cone.max_off_support)) +
                          "° of q' -> q (which tilts " + std::to_string(degrees(angle_between(raw_axes[i], Vec3::UnitZ()))) +
@@ -118,16 +117,35 @@ void steer_axes(Stroke& s, const std::vector<Vec3>& raw_axes, const Pass& pass, 
   }
 }
 
+// A layer patch subdivided for its rings (thin walls): the mesh, the offset q - q' per vertex
+// interpolated onto it, and its border's vertices.
+struct FinePatch {
+  TriangleMesh mesh;
+  Points3 offset;
+  std::vector<bool> on_boundary;
+};
+
+FinePatch subdivided(const TriangleMesh& mesh, const Points3& offset, int times) {
+  FinePatch f{mesh, offset, {}};
+  for (int i = 0; i < times; ++i) {
+    const Subdivision s = midpoint_subdivision(f.mesh);
+    f.offset = s.interpolate(f.offset);
+    f.mesh = s.mesh;
+  }
+  f.on_boundary = boundary_vertices(f.mesh);
+  return f;
+}
+
 }  // namespace
 
-void assign_extrusion(Stroke& s, double step_over, double filament_diameter) {
+void assign_extrusion(Stroke& s, double bead_width, double filament_diameter) {
   const double r = filament_diameter / 2;
   const double per_mm3 = 1.0 / (M_PI * r * r);
   s.extrusion.assign(s.size(), 0.0);
   for (std::size_t i = 1; i < s.size(); ++i) {
     const double ds = (s.positions[i] - s.positions[i - 1]).norm();
     const double tau = 0.5 * (s.thickness[i] + s.thickness[i - 1]);
-    s.extrusion[i] = step_over * tau * ds * per_mm3;  // Eq. 12
+    s.extrusion[i] = bead_width * tau * ds * per_mm3;  // Eq. 12
   }
 }
 
@@ -136,15 +154,49 @@ std::vector<Pass> plan_patch(const LayerPatchView& patch, const Vec3& start, con
   PatchStatistics local;
   PatchStatistics& st = statistics ? *statistics : local;
   st = PatchStatistics{};
-  const TriangleMesh& mesh = *patch.mesh;
-  if (patch.support->rows() != mesh.V.rows() || patch.on_boundary->size() != std::size_t(mesh.V.rows()))
+  if (patch.support->rows() != patch.mesh->V.rows() || patch.on_boundary->size() != std::size_t(patch.mesh->V.rows()))
     throw std::invalid_argument("plan_patch: patch " + std::to_string(patch.index) +
                                 ": per-vertex data does not match the mesh");
-  const Points3 offset = mesh.V - *patch.support;
-  const Eigen::VectorXd distance = boundary_distance(mesh, *patch.on_boundary, o.geodesics);
-  const std::vector<Ring> ring_list = rings(mesh, distance, offset, {o.step_over, o.geodesics});
+  Points3 offset = patch.mesh->V - *patch.support;
+  Eigen::VectorXd distance = boundary_distance(*patch.mesh, *patch.on_boundary, o.geodesics);
+  // A patch under two beads wide is meshed about one triangle across (the layer edge is s_d):
+  // its distance from the boundary has hardly an interior vertex to rise at, and its level sets
+  // break into islands (tests/data/remesh/thin_wall.off's 1 mm wall: a ring in 10-20 pieces
+  // per layer). Two midpoint subdivisions give it four rows across; the rings and their
+  // coverage check are then made on that mesh.
+  std::optional<FinePatch> fine;
+  LayerPatchView view = patch;
+  if (o.thin_walls && distance.maxCoeff() < o.step_over) {
+    fine = subdivided(*patch.mesh, offset, 2);
+    offset = fine->offset;
+    distance = boundary_distance(fine->mesh, fine->on_boundary, o.geodesics);
+    view.mesh = &fine->mesh;
+    view.on_boundary = &fine->on_boundary;
+  }
+  const TriangleMesh& mesh = *view.mesh;
+  Eigen::Index widest = 0;
+  const double half_width = distance.maxCoeff(&widest);
+  st.width = 2 * half_width;
+  st.widest = mesh.V.row(widest).transpose();
+  st.area = face_areas(mesh).sum();
+  RingOptions ring_options{o.step_over, o.geodesics};
+  st.thin_wall = o.thin_walls && half_width < o.step_over && half_width >= 0.25 * o.step_over;
+  if (st.thin_wall) ring_options.first = 0.5 * half_width;
+  const std::vector<Ring> ring_list = rings(mesh, distance, offset, ring_options);
   st.rings = ring_list.size();
-  check_coverage(patch, ring_list, o.step_over, st);
+  if (ring_list.empty()) {
+    st.narrow = true;
+    st.thin_wall = false;
+    return {};
+  }
+  st.bead_width = o.step_over;
+  if (st.thin_wall) {
+    double length = 0;
+    for (const Ring& r : ring_list)
+      for (std::size_t i = 0; i < r.points.size(); ++i) length += (r.points[(i + 1) % r.points.size()] - r.points[i]).norm();
+    st.bead_width = std::min(o.step_over, st.area / length);
+  }
+  check_coverage(view, ring_list, o.step_over, st);
   const std::vector<RawStroke> raw = order_rings(ring_list, start, o.order);
 
   std::vector<std::vector<PointPlan>> planned;
@@ -163,6 +215,7 @@ std::vector<Pass> plan_patch(const LayerPatchView& patch, const Vec3& start, con
     pass.patch = patch.index;
     pass.pass = j;
     pass.pass_count = n;
+    if (st.thin_wall) pass.bead_width = st.bead_width;
     for (const auto& points : planned) add_pass_strokes(points, j, n, pass);
     for (std::size_t si = 0; si < pass.strokes.size(); ++si) {
       Stroke& s = pass.strokes[si];
@@ -175,7 +228,7 @@ std::vector<Pass> plan_patch(const LayerPatchView& patch, const Vec3& start, con
                           st.clearance);
       for (const Vec3& a : s.axes) st.max_tilt = std::max(st.max_tilt, angle_between(a, Vec3::UnitZ()));
       st.max_turn_smoothed = std::max(st.max_turn_smoothed, max_turn_angle(s.axes));
-      assign_extrusion(s, o.step_over, o.filament_diameter);
+      assign_extrusion(s, st.bead_width, o.filament_diameter);
       st.points += s.size();
       for (std::size_t i = 0; i < s.size(); ++i) {
         if (s.thickness[i] >= o.tau_min - 1e-9 && s.thickness[i] <= o.tau_max + 1e-9) ++st.thickness_in_bounds;

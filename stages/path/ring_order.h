@@ -10,13 +10,17 @@
 #include <vector>
 
 #include "rings.h"
+#include "process_defaults.h"
 
 namespace isolayer::path {
 
 struct RingOrderOptions {
   double spacing = 0.5;     // mm: the largest distance between consecutive points of a stroke
-  double link_max = 2.0;    // mm: the longest ring-to-ring transition printed instead of a travel
-  double seam_shift = 1.0;  // mm of arc along the next ring
+  // mm: the longest ring-to-ring transition printed instead of a travel; path.link_max_mm,
+  // whose default "none" is 2 process.step_over_mm
+  double link_max = 2 * process_defaults::step_over_mm;
+  // mm of arc along the next ring; path.seam_shift_mm, whose default "none" is process.step_over_mm
+  double seam_shift = process_defaults::step_over_mm;
 };
 
 // A continuous stroke: points with the carried vector, and which segments are links.
@@ -27,11 +31,14 @@ struct RawStroke {
 };
 
 // The strokes of one patch, starting nearest to `start` (where the nozzle comes from).
+// @throw std::logic_error when a ring has no parent at the level below (rings.h builds them so)
 std::vector<RawStroke> order_rings(const std::vector<Ring>& rings, const Eigen::Vector3d& start,
                                    const RingOrderOptions& options);
 
 // Inserts points on the chords so that no segment is longer than `spacing` (the ring is the
 // piecewise-linear level set of the linearly interpolated field, so the chords are exact).
+// @param spacing mm
+// @throw std::invalid_argument when spacing is not positive
 void densify(RawStroke& stroke, double spacing);
 
 }  // namespace isolayer::path
