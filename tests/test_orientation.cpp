@@ -290,3 +290,62 @@ TEST(Orientation, PostPrintsAStrokeOnTheSolutionStrokeSolutionGives) {
     EXPECT_EQ(plan.stats.branch_conflicts, 0u);
   }
 }
+
+// Rings printed one above the other with the axis leaning outwards wind the rotary axis a turn
+// each. With the table's range ±400° the third ring would pass its limit: the travel before it
+// unwinds the table whole turns (MovePlan::turns), so that no print move turns the table by
+// half a turn or more (the head spinning while printing), every joint stays in its limits, and
+// the machine file written without those turns is the one that wraps mid-stroke.
+TEST(Orientation, TravelsUnwindTheTableSoNoStrokeWrapsAtTheRotaryLimit) {
+  machine::MachineOptions m = bc_table();
+  m.rotary_min = -400 * kDeg, m.rotary_max = 400 * kDeg;
+  path::Toolpath tp;
+  tp.passes.emplace_back();
+  constexpr int kRings = 5, kPoints = 72;
+  for (int r = 0; r < kRings; ++r) {
+    path::Stroke s;
+    for (int i = 0; i <= kPoints; ++i) {
+      const double phi = 2 * std::numbers::pi * i / kPoints;
+      const Vec3 radial(std::cos(phi), std::sin(phi), 0);
+      s.positions.push_back(10 * radial + Vec3(0, 0, 1 + r));
+      s.axes.push_back(std::sin(30 * kDeg) * radial + std::cos(30 * kDeg) * Vec3::UnitZ());
+      s.thickness.push_back(0.5);
+      s.extrusion.push_back(i ? 0.05 : 0.0);
+      s.linked.push_back(false);
+    }
+    s.clear_branches.assign(s.size(), 3);
+    tp.passes.front().strokes.push_back(s);
+  }
+  TriangleMesh flat;
+  flat.V.resize(4, 3);
+  flat.V << -20, -20, 1, 20, -20, 1, 20, 20, 1, -20, 20, 1;
+  flat.F.resize(2, 3);
+  flat.F << 0, 1, 2, 0, 2, 3;
+  post::TravelOptions o;
+  o.table = m;
+  const post::MovePlan plan = post::plan_moves(tp, {flat}, o);
+  EXPECT_EQ(plan.stats.rotary_wraps, 0u);
+  EXPECT_GE(plan.stats.unwound, std::size_t(kRings - 2));
+  ASSERT_EQ(plan.turns.size(), plan.branches.size());
+
+  const std::vector<post::Move> moves = post::parse_gstar(post::write_gstar(plan.moves, {}), "print.gcode");
+  post::MachineCodeOptions mo;
+  mo.machine = m;
+  // The largest turn of the table over one print move, and whether every joint is in range.
+  const auto worst_print_turn = [&](const std::vector<int>& turns) {
+    const auto joints = post::machine_joints(post::write_machine_gcode(moves, mo, {}, plan.branches, turns).text, m);
+    double worst = 0;
+    const post::Move* last = nullptr;
+    for (const post::Move& mv : moves) {
+      if (mv.kind != post::Move::Kind::Print && mv.kind != post::Move::Kind::Travel) continue;
+      const machine::JointPose& j = joints.at(mv.line);
+      EXPECT_GE(j.rotary, m.rotary_min - 1e-9);
+      EXPECT_LE(j.rotary, m.rotary_max + 1e-9);
+      if (last && mv.kind == post::Move::Kind::Print) worst = std::max(worst, std::abs(j.rotary - joints.at(last->line).rotary));
+      last = &mv;
+    }
+    return worst;
+  };
+  EXPECT_LT(worst_print_turn(plan.turns), 10 * kDeg) << "each print move turns the table by its 5° step";
+  EXPECT_GT(worst_print_turn({}), std::numbers::pi) << "without the travels' turns a stroke wraps at the limit";
+}

@@ -162,11 +162,18 @@ Branch branch_of(const JointPose& j, const MachineOptions& m) {
   return m.tilt_direction * j.tilt >= 0 ? Branch::positive : Branch::negative;
 }
 
+JointPose turned(const JointPose& previous, int turns) {
+  JointPose j = previous;
+  j.rotary += turns * kTwoPi;
+  return j;
+}
+
 TableMotion table_motion(const std::vector<ToolPose>& poses, const std::optional<JointPose>& previous,
-                         const MachineOptions& m, const std::vector<Branch>& branches) {
+                         const MachineOptions& m, const std::vector<Branch>& branches, const std::vector<int>& turns) {
   TableMotion out;
   std::optional<JointPose> prev = previous;
   for (std::size_t k = 0; k < poses.size(); ++k) {
+    if (!turns.empty() && turns[k] != 0) prev = turned(prev.value_or(JointPose{}), turns[k]);
     const InverseResult r = inverse_kinematics(poses[k], prev, m, branches.empty() ? Branch::nearest : branches[k]);
     if (!r.joints) {
       out.failed = k;
@@ -180,6 +187,23 @@ TableMotion table_motion(const std::vector<ToolPose>& poses, const std::optional
     prev = r.joints;
   }
   return out;
+}
+
+int unwinding_turns(const std::vector<ToolPose>& poses, const std::optional<JointPose>& previous, const MachineOptions& m,
+                    const std::vector<Branch>& branches) {
+  // The stroke as continuity prints it with no rotary limit: its angles' range.
+  MachineOptions unlimited = m;
+  unlimited.rotary_min = -std::numeric_limits<double>::infinity();
+  unlimited.rotary_max = std::numeric_limits<double>::infinity();
+  const TableMotion t = table_motion(poses, previous, unlimited, branches);
+  if (t.failed || t.joints.empty()) return 0;
+  double lo = t.joints.front().rotary, hi = lo;
+  for (const JointPose& j : t.joints) lo = std::min(lo, j.rotary), hi = std::max(hi, j.rotary);
+  if (lo >= m.rotary_min && hi <= m.rotary_max) return 0;
+  if (hi - lo > m.rotary_max - m.rotary_min) return 0;
+  const int turns = hi > m.rotary_max ? -static_cast<int>(std::ceil((hi - m.rotary_max) / kTwoPi))
+                                      : static_cast<int>(std::ceil((m.rotary_min - lo) / kTwoPi));
+  return lo + turns * kTwoPi >= m.rotary_min && hi + turns * kTwoPi <= m.rotary_max ? turns : 0;
 }
 
 bool singular_axis(const Eigen::Vector3d& axis, const MachineOptions& m) {

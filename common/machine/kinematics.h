@@ -99,9 +99,15 @@ struct InverseResult {
 InverseResult inverse_kinematics(const ToolPose& pose, const std::optional<JointPose>& previous,
                                  const MachineOptions& machine, Branch branch = Branch::nearest);
 
+// `previous` with the rotary axis `turns` whole turns further (the same pose of the table):
+// inverse_kinematics from it unwraps the rotary angle near there, so that the motion to the
+// next pose makes those turns on the way (unwinding the table away from its rotary limit).
+JointPose turned(const JointPose& previous, int turns);
+
 // The machine's solution along a sequence of poses, as post writes it: inverse_kinematics
 // pose after pose from `previous` (the joints before the first), the branch of pose k as
-// `branches[k]` names it (empty: all nearest), and the head's full pose at each (head_pose).
+// `branches[k]` names it (empty: all nearest), the rotary axis turning `turns[k]` whole turns
+// on the way to pose k (turned(); empty: none), and the head's full pose at each (head_pose).
 // Stops at the first pose without a solution (`problem` names it, `failed` is its index).
 struct TableMotion {
   std::vector<JointPose> joints;
@@ -111,7 +117,17 @@ struct TableMotion {
   std::string problem;
 };
 TableMotion table_motion(const std::vector<ToolPose>& poses, const std::optional<JointPose>& previous,
-                         const MachineOptions& machine, const std::vector<Branch>& branches = {});
+                         const MachineOptions& machine, const std::vector<Branch>& branches = {},
+                         const std::vector<int>& turns = {});
+
+// The whole turns the rotary axis must make before a sequence of poses (a stroke) so that,
+// printed by continuity from there (table_motion from `previous` with `branches`), its rotary
+// angle stays within the machine's limits throughout: 0 where it does already, else the
+// fewest turns back towards the middle of the range. 0 also where no number of turns fits (the
+// stroke itself turns the table further than its range; post counts the wraps that follow)
+// or the poses have no solution.
+int unwinding_turns(const std::vector<ToolPose>& poses, const std::optional<JointPose>& previous,
+                    const MachineOptions& machine, const std::vector<Branch>& branches = {});
 
 // The rotary solution a stroke is printed in (issue 15), decided here alone so that the path
 // stage (which keeps the head clear in it) and post (which writes it) agree by construction. A

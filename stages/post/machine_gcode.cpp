@@ -62,13 +62,15 @@ class Emitter {
   }
 
   // A travel or print move to m's pose, on `branch`.
-  void move(const Move& m, std::size_t number, Branch branch) {
+  // `turns`: the whole turns the rotary axis makes on the way (machine::turned).
+  void move(const Move& m, std::size_t number, Branch branch, int turns) {
     ++index_;
     number_ = number;
     State to;
     to.pose = {m.tip, m.axis.normalized()};
     to.e = m.e;
-    to.joints = solve(to.pose, started_ ? std::optional<JointPose>(state_.joints) : std::nullopt, branch);
+    const std::optional<JointPose> from = started_ ? std::optional<JointPose>(state_.joints) : std::nullopt;
+    to.joints = solve(to.pose, turns != 0 ? std::optional(machine::turned(from.value_or(JointPose{}), turns)) : from, branch);
     if (!started_) {
       // From wherever the start sequence left the machine: a rapid positioning move.
       line("N" + std::to_string(number_) + " G0 " + joint_words(to.joints));
@@ -167,7 +169,7 @@ std::string vector_text(const Eigen::Vector3d& v) { return fixed(v.x(), 3) + " "
 }  // namespace
 
 MachineCode write_machine_gcode(const std::vector<Move>& moves, const MachineCodeOptions& o, const GStarSetup& setup,
-                                const std::vector<Branch>& branches) {
+                                const std::vector<Branch>& branches, const std::vector<int>& turns) {
   MachineCode out;
   Emitter emit(o, out);
   const auto& m = o.machine;
@@ -189,7 +191,8 @@ MachineCode write_machine_gcode(const std::vector<Move>& moves, const MachineCod
       case Move::Kind::Retract: emit.retract(mv); break;
       case Move::Kind::Travel:
       case Move::Kind::Print:
-        emit.move(mv, move_number(mv, i), pose < branches.size() ? branches[pose] : Branch::nearest);
+        emit.move(mv, move_number(mv, i), pose < branches.size() ? branches[pose] : Branch::nearest,
+                  pose < turns.size() ? turns[pose] : 0);
         ++pose;
         break;
     }

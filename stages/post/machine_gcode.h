@@ -52,8 +52,11 @@ struct MachineCode {
 // @param branches per pose (the travel and print moves, in order) the rotary solution to take
 //        (machine::inverse_kinematics: the travels' planner picks one per stroke for the head's
 //        clearance, MovePlan::branches); empty: every pose the nearest
+// @param turns per pose the whole turns the rotary axis makes on the way to it (machine::turned:
+//        the travels unwind the table from its rotary limit, MovePlan::turns); empty: none
 MachineCode write_machine_gcode(const std::vector<Move>& moves, const MachineCodeOptions& options,
-                                const GStarSetup& setup, const std::vector<Branch>& branches = {});
+                                const GStarSetup& setup, const std::vector<Branch>& branches = {},
+                                const std::vector<int>& turns = {});
 
 struct ReplayReport {
   std::size_t matched = 0;            // G*-code poses found in the machine file

@@ -31,6 +31,7 @@ nlohmann::json travel_json(const TravelStats& t) {
           {"branch_changes", t.branch_changes},
           {"branch_conflict_points", t.branch_conflicts},
           {"rotary_wraps", t.rotary_wraps},
+          {"unwound", t.unwound},
           {"search_expanded_nodes", t.search_expanded},
           {"unresolved", t.unresolved},
           {"unresolved_travels", unresolved},

@@ -53,7 +53,7 @@ PrinterFiles make_printer_files(const path::Toolpath& toolpath, const std::vecto
   const auto machine_file = [&] {
     if (!o.machine) return;
     const std::vector<Move> written = parse_gstar(f.gstar, o.machine->source);
-    f.machine = write_machine_gcode(written, *o.machine, setup, plan.branches);
+    f.machine = write_machine_gcode(written, *o.machine, setup, plan.branches, plan.turns);
     if (o.replay) {
       f.replay = replay_machine_gcode(f.machine->text, written, o.machine->machine);
       check_replay(*f.replay);

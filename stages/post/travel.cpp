@@ -167,7 +167,8 @@ class Planner {
     top_ = 0;
   }
 
-  void push(Move::Kind kind, const Vec3& tip, const Vec3& axis, double feed = 0, machine::Branch branch = machine::Branch::nearest) {
+  void push(Move::Kind kind, const Vec3& tip, const Vec3& axis, double feed = 0, machine::Branch branch = machine::Branch::nearest,
+            int turns = 0) {
     Move m;
     m.kind = kind;
     m.tip = tip;
@@ -177,8 +178,10 @@ class Planner {
     plan_.moves.push_back(m);
     if (kind != Move::Kind::Travel && kind != Move::Kind::Print) return;
     plan_.branches.push_back(branch);
+    plan_.turns.push_back(turns);
     // The machine's joints as write_machine_gcode will solve them, pose after pose.
     if (o_.table && !table_lost_) {
+      if (turns != 0) joints_ = machine::turned(joints_.value_or(machine::JointPose{}), turns);
       const machine::InverseResult r = machine::inverse_kinematics({tip, axis.normalized()}, joints_, *o_.table, branch);
       if (r.joints && joints_ && kind == Move::Kind::Print && std::abs(r.joints->rotary - joints_->rotary) > std::numbers::pi)
         ++plan_.stats.rotary_wraps;
@@ -235,6 +238,16 @@ class Planner {
     return solution.branches;
   }
 
+  // The whole turns the table unwinds on the travel to stroke s (machine::unwinding_turns from
+  // the joints now: the travel's own turning is less than half a turn), so that s is printed
+  // within the rotary limits without a turn of the table mid-stroke.
+  int stroke_turns(const path::Stroke& s, const std::vector<machine::Branch>& branches) const {
+    if (!o_.table || table_lost_) return 0;
+    std::vector<machine::ToolPose> poses;
+    for (std::size_t i = 0; i < s.size(); ++i) poses.push_back({s.positions[i], s.axes[i].normalized()});
+    return machine::unwinding_turns(poses, joints_, *o_.table, branches);
+  }
+
   void set_retracted(bool r) {
     if (r == retracted_) return;
     retracted_ = r;
@@ -270,7 +283,8 @@ class Planner {
         if (s.size() < 2) continue;
         set_retracted(true);
         const std::vector<machine::Branch> branches = stroke_branches(s);
-        travel_to(s.positions.front(), s.axes.front().normalized(), branches.empty() ? machine::Branch::nearest : branches.front());
+        travel_to(s.positions.front(), s.axes.front().normalized(), branches.empty() ? machine::Branch::nearest : branches.front(),
+                  stroke_turns(s, branches));
         set_retracted(false);
         if (!joined) add_pass_surface(g, *pass), joined = true;
         print_stroke(s, branches);
@@ -321,7 +335,19 @@ class Planner {
   // and of the plate: oriented as the table's rotary solution turns it (from the joints after
   // the last pose, the waypoints with waypoint_branch), the legs sampled as the controller
   // moves its joints (table_between, table_turn's bound); the swept head without a table.
-  bool clear_route(const Route& route, machine::Branch branch) {
+  // The waypoint whose leg in unwinds the table's whole turns (MovePlan::turns): the end of
+  // the highest leg (the greatest lower end, the first of equals), clearest of the part; 0 for
+  // a route of one waypoint (the first travel: the turns precede the first pose).
+  static std::size_t unwinding_leg(const Route& route) {
+    std::size_t best = 0;
+    double best_z = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 1; i < route.size(); ++i)
+      if (const double z = std::min(route[i - 1].tip.z(), route[i].tip.z()); z > best_z) best_z = z, best = i;
+    return best;
+  }
+
+  // `turns`: the whole turns the table unwinds on the way, on unwinding_leg.
+  bool clear_route(const Route& route, machine::Branch branch, int turns) {
     for (std::size_t i = 1; i < route.size(); ++i)
       if (!space_.clear(route[i - 1].tip, route[i].tip)) return false;
     if (!o_.head) return true;
@@ -333,7 +359,9 @@ class Planner {
         poses.push_back({w.tip, w.axis});
         branches.push_back(waypoint_branch(w.axis, route.back().axis, branch));
       }
-      const machine::TableMotion t = machine::table_motion(poses, joints_, *o_.table, branches);
+      std::vector<int> leg_turns(route.size(), 0);
+      leg_turns[unwinding_leg(route)] = turns;
+      const machine::TableMotion t = machine::table_motion(poses, joints_, *o_.table, branches, leg_turns);
       if (t.failed) return false;  // beyond the machine's reach
       for (std::size_t i = 1; i < route.size(); ++i) {
         const machine::JointPose &ja = t.joints[i - 1], &jb = t.joints[i];
@@ -364,16 +392,16 @@ class Planner {
   // there (a searched route's short escape from a stroke end likewise, see escapes). Beyond
   // lift_mm a lift is checked like the rest. First the cheap routes that serve almost every
   // travel and keep the G*-code simple, then the search through free space.
-  Route transit(const Here& a, const Here& b, machine::Branch branch) {
-    if (auto route = lifted_straight(a, b, branch)) return *route;
+  Route transit(const Here& a, const Here& b, machine::Branch branch, int turns) {
+    if (auto route = lifted_straight(a, b, branch, turns)) return *route;
     const Route top = over_the_top(a, b);
     const double top_lift = top[1].tip.z() - std::min(a.tip.z(), b.tip.z());
-    if (clear_route(top, branch)) {
+    if (clear_route(top, branch, turns)) {
       ++plan_.stats.over_the_top;
       plan_.stats.max_lift_mm = std::max(plan_.stats.max_lift_mm, top_lift);
       return top;
     }
-    if (auto route = searched(a, b); route && clear_route(*route, branch)) {  // the search keeps the tip clear
+    if (auto route = searched(a, b); route && clear_route(*route, branch, turns)) {  // the search keeps the tip clear
       ++plan_.stats.searched;
       return *route;
     }
@@ -385,12 +413,12 @@ class Planner {
   }
 
   // Lifts h = lift_mm, 2 lift_mm, ... up to max_lift_mm along both axes and straight across.
-  std::optional<Route> lifted_straight(const Here& a, const Here& b, machine::Branch branch) {
+  std::optional<Route> lifted_straight(const Here& a, const Here& b, machine::Branch branch, int turns) {
     const double l = o_.lift_mm;
     for (double h = l; h <= o_.max_lift_mm * (1 + 1e-9); h *= 2) {
       const Route route = {{a.tip + h * a.axis, a.axis}, {b.tip + h * b.axis, b.axis}};
       const Route checked = h > l ? Route{{a.tip + l * a.axis, a.axis}, route[0], route[1], {b.tip + l * b.axis, b.axis}} : route;
-      if (!clear_route(checked, branch)) continue;
+      if (!clear_route(checked, branch, turns)) continue;
       if (h > l) ++plan_.stats.lifted_higher;
       plan_.stats.max_lift_mm = std::max(plan_.stats.max_lift_mm, h);
       return route;
@@ -462,12 +490,16 @@ class Planner {
     return route;
   }
 
-  void travel_to(const Vec3& tip, const Vec3& axis, machine::Branch branch) {
+  // `turns`: the whole turns the table unwinds on the way (stroke_turns), on the first leg
+  // across (lifted clear of the stroke left) or, on the first travel, before the first pose.
+  void travel_to(const Vec3& tip, const Vec3& axis, machine::Branch branch, int turns) {
     const Here to{tip, axis};
-    const Route route = here_ ? transit(*here_, to, branch) : Route{{tip + o_.lift_mm * axis, axis}};
+    const Route route = here_ ? transit(*here_, to, branch, turns) : Route{{tip + o_.lift_mm * axis, axis}};
+    plan_.stats.unwound += turns != 0;
     Vec3 at = here_ ? here_->tip : route.front().tip;
-    for (const auto& w : route) {
-      push(Move::Kind::Travel, w.tip, w.axis, 0, waypoint_branch(w.axis, axis, branch));
+    for (std::size_t i = 0; i < route.size(); ++i) {
+      const Waypoint& w = route[i];
+      push(Move::Kind::Travel, w.tip, w.axis, 0, waypoint_branch(w.axis, axis, branch), i == unwinding_leg(route) ? turns : 0);
       plan_.stats.travel_length_mm += (w.tip - at).norm();
       at = w.tip;
     }

@@ -74,6 +74,7 @@ struct TravelStats {
   // the head spins about its axis while printing (neither the path stage nor the travels
   // check that; the verifier's oriented head does).
   std::size_t rotary_wraps = 0;
+  std::size_t unwound = 0;         // travels on which the table unwinds whole turns (MovePlan::turns)
   std::vector<UnresolvedTravel> unresolved_travels;
   double max_lift_mm = 0;
   double print_length_mm = 0, travel_length_mm = 0;
@@ -87,6 +88,10 @@ struct MovePlan {
   // (write_machine_gcode's `branches`): a stroke's points as machine::stroke_solution gives them
   // (nearest where the rotary angle is held), its travel's on the way nearest.
   std::vector<machine::Branch> branches;
+  // Per pose, the whole turns the rotary axis makes on the way to it (machine::turned): on the
+  // first leg across of a travel whose next stroke would otherwise wind the table past its
+  // rotary limits (machine::unwinding_turns), else 0.
+  std::vector<int> turns;
 };
 
 // `patch_meshes[p]` is layer patch p of slice.h5 (the surface its passes print); the base
