@@ -408,6 +408,18 @@ VerifyResult verify_plan(const std::vector<post::Move>& moves, const TriangleMes
     (hit[p] == 1 ? r.material_collisions : r.plate_collisions)++;
     r.collisions.at.push_back(hit_at[p]);
     r.collisions.block.push_back(plan.moves[p].block);
+    // The material's own sample: the voxel's value is the first sample that printed it.
+    std::int32_t hit_block = -1;
+    if (hit[p] == 1) {
+      const Cell c = frame.cell(hit_at[p]);
+      const std::int32_t sample = printed.values()[frame.index(c[0], c[1], c[2])];
+      hit_block = plan.beads[std::size_t(sample)].block;
+    }
+    r.collision_lines.push_back(plan.moves[p].line);
+    r.collision_print.push_back(plan.moves[p].print);
+    r.collision_hit_block.push_back(hit_block);
+    r.print_collisions += plan.moves[p].print;
+    r.same_block_collisions += hit_block >= 0 && hit_block == plan.moves[p].block;
     if (plan.moves[p].block >= 0) {
       BlockFigures& f = r.block_figures[std::size_t(plan.moves[p].block)];
       if (f.collisions++ == 0) f.collision_at = hit_at[p];

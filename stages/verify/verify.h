@@ -108,6 +108,14 @@ struct VerifyResult {
   std::size_t planar_layers = 0;
   std::size_t head_moves = 0, head_poses = 0;           // moves checked, poses checked along them
   std::size_t material_collisions = 0, plate_collisions = 0;  // moves whose head hits material, the plate
+  // Of the colliding moves: print moves (else travel legs), and those whose material hit was
+  // printed in the move's own ;LAYER: block (the pass being printed, not an earlier one).
+  std::size_t print_collisions = 0, same_block_collisions = 0;
+  // Per colliding move (the rows of `collisions`): its G*-code line, whether it prints, and the
+  // block of the bead sample that printed the material hit (-1: the plate).
+  std::vector<std::size_t> collision_lines;
+  std::vector<unsigned char> collision_print;
+  std::vector<std::int32_t> collision_hit_block;
   std::vector<Block> blocks;
   std::vector<BlockFigures> block_figures;
   Points unsupported, outside, collisions;

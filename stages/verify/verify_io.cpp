@@ -35,7 +35,9 @@ nlohmann::json report(const VerifyResult& r, bool accepted, const std::string& g
             {"planar_unsupported_area_mm2", r.planar_unsupported_area},
             {"planar_layers", r.planar_layers},
             {"unsupported_limit_mm2", r.unsupported_limit},
-            {"collisions", {{"head_moves", r.head_moves}, {"head_poses", r.head_poses}, {"material", r.material_collisions}, {"plate", r.plate_collisions}}},
+            {"collisions", {{"head_moves", r.head_moves}, {"head_poses", r.head_poses}, {"material", r.material_collisions}, {"plate", r.plate_collisions},
+                            {"print_moves", r.print_collisions}, {"travel_moves", r.material_collisions + r.plate_collisions - r.print_collisions},
+                            {"same_block", r.same_block_collisions}}},
             {"uncovered_regions", uncovered},
             {"failures", r.failures},
             {"verdict", r.passed() ? "pass" : "fail"},
@@ -70,6 +72,12 @@ void write_verify(const std::filesystem::path& output, const VerifyResult& r, co
   write_points(w, "unsupported", r.unsupported, "top edge points of beads without support (each counts the width in from it that no support reaches)");
   write_points(w, "outside", r.outside, "centres of bead samples outside the part");
   write_points(w, "collisions", r.collisions, "where the printhead meets material (a voxel centre) or the tip where it meets the plate");
+  w.write("collisions/line", std::vector<std::int64_t>(r.collision_lines.begin(), r.collision_lines.end()),
+          "the G*-code line of each colliding move");
+  w.write("collisions/print", std::vector<std::int64_t>(r.collision_print.begin(), r.collision_print.end()),
+          "1 for a print move, 0 for a travel leg");
+  w.write("collisions/hit_block", std::vector<std::int64_t>(r.collision_hit_block.begin(), r.collision_hit_block.end()),
+          "the ;LAYER: block that printed the material hit (-1: the plate)");
   h5::RowMatrix<double> centre(static_cast<Eigen::Index>(r.uncovered.size()), 3);
   std::vector<double> uvolume;
   for (std::size_t i = 0; i < r.uncovered.size(); ++i) {
