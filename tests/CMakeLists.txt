@@ -53,6 +53,7 @@ isolayer_test(test_volume_field SOURCES test_volume_field.cpp LIBS isolayer_slic
 isolayer_test(test_post SOURCES test_post.cpp LIBS isolayer_post_io isolayer_runner nlohmann_json::nlohmann_json)
 isolayer_test(test_path SOURCES test_path.cpp LIBS isolayer_path_io isolayer_printed_part)
 isolayer_test(test_clearance SOURCES test_clearance.cpp LIBS isolayer_path)
+isolayer_test(test_printed_beads SOURCES test_printed_beads.cpp LIBS isolayer_path)
 
 # Seeing the plan: `isolayer inspect`, the sidecars opened by ParaView (pvbatch), the plots and
 # the HTML viewer in headless Chromium; external.cpp runs those Debian tools and reads PNGs.

@@ -1,5 +1,5 @@
 # The path stage (Section 3): algorithm library, artefact I/O, thin main.
-add_library(isolayer_path STATIC path_params.cpp rings.cpp ring_coverage.cpp ring_order.cpp orientation.cpp head_clearance.cpp clear_axes.cpp path.cpp)
+add_library(isolayer_path STATIC path_params.cpp rings.cpp ring_coverage.cpp ring_order.cpp orientation.cpp head_clearance.cpp printed_beads.cpp clear_axes.cpp path.cpp)
 target_include_directories(isolayer_path PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isolayer_path PUBLIC isolayer_common isolayer_surface_trees isolayer_contours)
 

@@ -58,8 +58,13 @@ void clear_stroke_axes(Stroke& s, const std::vector<Vec3>& support, int half_win
   fig.checked += n;
   std::vector<HeadHit> hit(n);
   s.clear_branches.assign(n, 0);
+  // Where each point is along the stroke: it clears the stroke's own beads laid before it
+  // (HeadClearance::set_own), so every check at point i says so first.
+  std::vector<double> arc(n, 0);
+  for (std::size_t i = 1; i < n; ++i) arc[i] = arc[i - 1] + (s.positions[i] - s.positions[i - 1]).norm();
   bool any = false;
   for (std::size_t i = 0; i < n; ++i) {
+    clearance.at_arc(arc[i]);
     const BranchClearance c = clearance.branches(s.positions[i], paper[i]);
     s.clear_branches[i] = c.clear;
     hit[i] = c.hit;
@@ -81,6 +86,7 @@ void clear_stroke_axes(Stroke& s, const std::vector<Vec3>& support, int half_win
     std::vector<bool> resolved(n, true);
     for (std::size_t i = 0; i < n; ++i) {
       if (hit[i] == HeadHit::none) continue;
+      clearance.at_arc(arc[i]);
       const std::optional<Vec3> c = nearest_clear_axis(s.positions[i], support[i], paper[i], pattern, cone, clearance, solution(i));
       if (!c) {
         resolved[i] = false;
@@ -97,6 +103,7 @@ void clear_stroke_axes(Stroke& s, const std::vector<Vec3>& support, int half_win
       if (!resolved[i]) continue;  // keeps the paper's axis, reported
       Vec3 a = smoothed[i];
       if (a == paper[i]) continue;  // its window held no change: as checked
+      clearance.at_arc(arc[i]);
       for (const double f : {0.5, 1.0}) {
         if (angle_between(a, Vec3::UnitZ()) <= cone.max_tilt && clearance.check(s.positions[i], a, solution(i)) == HeadHit::none)
           break;
@@ -106,7 +113,7 @@ void clear_stroke_axes(Stroke& s, const std::vector<Vec3>& support, int half_win
     }
   }
   for (std::size_t i = 0; i < n; ++i)
-    if (s.axes[i] != paper[i]) s.clear_branches[i] = clearance.branches(s.positions[i], s.axes[i]).clear;
+    if (s.axes[i] != paper[i]) clearance.at_arc(arc[i]), s.clear_branches[i] = clearance.branches(s.positions[i], s.axes[i]).clear;
   // Post prints the stroke in the solution machine::stroke_solution gives for the final axes
   // (the same call): the changed axes may have moved it from the one the first verdicts had.
   // Where that solution is not clear, the point's axis is chosen again in it, once (without
@@ -118,6 +125,7 @@ void clear_stroke_axes(Stroke& s, const std::vector<Vec3>& support, int half_win
     bool moved = false;
     for (std::size_t i = 0; i < n; ++i) {
       if (reported[i] || machine::clear_in(s.clear_branches[i], solutions[i])) continue;
+      clearance.at_arc(arc[i]);
       if (round == 0) {
         if (const auto c = nearest_clear_axis(s.positions[i], support[i], s.axes[i], pattern, cone, clearance, solutions[i])) {
           s.axes[i] = *c;

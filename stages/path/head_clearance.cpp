@@ -7,22 +7,29 @@ namespace isolayer::path {
 
 using Vec3 = Eigen::Vector3d;
 
-// The obstacles of one pose: the plate, then the surfaces within the head's reach.
+// The obstacles of one pose: the plate, then the surfaces within the head's reach, then the
+// patch's own beads printed so far, then the stroke's own laid behind the nozzle.
 class HeadClearance::Near final : public machine::Obstacles {
  public:
-  Near(const std::vector<const part::TriangleHierarchy*>& near, const machine::BuildPlate& plate)
-      : near_(near), plate_(plate) {}
+  Near(const std::vector<const part::TriangleHierarchy*>& near, const machine::BuildPlate& plate, const PrintedBeads* beads,
+       const PrintedBeads* own, double own_up_to)
+      : near_(near), plate_(plate), beads_(beads), own_(own), own_up_to_(own_up_to) {}
   HeadHit within(const Vec3& c, double radius) const override {
     if (plate_.distance(c) < radius) return HeadHit::plate;
     const double r2 = radius * radius;
     for (const part::TriangleHierarchy* t : near_)
       if (t->box().squaredExteriorDistance(c) < r2 && t->any_within(c, radius)) return HeadHit::material;
+    if (beads_ && beads_->any_within(c, radius)) return HeadHit::material;
+    if (own_ && own_up_to_ >= 0 && own_->any_within(c, radius, own_up_to_)) return HeadHit::material;
     return HeadHit::none;
   }
 
  private:
   const std::vector<const part::TriangleHierarchy*>& near_;
   const machine::BuildPlate& plate_;
+  const PrintedBeads* beads_;
+  const PrintedBeads* own_;
+  double own_up_to_;
 };
 
 HeadClearance::HeadClearance(std::vector<const part::TriangleHierarchy*> before, const machine::HeadChecker& checker,
@@ -35,7 +42,7 @@ HeadHit HeadClearance::check_pose(const machine::HeadPose& pose) const {
   near_.clear();
   for (const part::TriangleHierarchy* t : before_)
     if (t->box().squaredExteriorDistance(pose.tip) < reach2) near_.push_back(t);
-  return checker_->check(pose, Near(near_, plate_), &queries_);
+  return checker_->check(pose, Near(near_, plate_, printed_, own_, own_up_to_), &queries_);
 }
 
 std::array<std::optional<Vec3>, 2> HeadClearance::solution_axes(const Vec3& a) const {

@@ -19,6 +19,7 @@
 
 #include "kinematics.h"
 #include "machine.h"
+#include "printed_beads.h"
 #include "printhead.h"
 #include "surface_trees.h"
 
@@ -34,7 +35,8 @@ struct BranchClearance {
   HeadHit hit = HeadHit::none;
 };
 
-// The printed surfaces one layer patch's head must clear (those printed before it) and the plate.
+// The printed surfaces one layer patch's head must clear (those printed before it), the beads
+// the patch has printed so far (set_printed) and the plate.
 //
 // Where the branch post will take is not known yet (it chooses one per stroke, kinematics.h), an
 // axis is clear when the head is clear in the orientation of either of the table's two
@@ -70,6 +72,17 @@ class HeadClearance {
   // Which solutions keep the head clear at this pose (see above).
   BranchClearance branches(const Eigen::Vector3d& tip, const Eigen::Vector3d& axis) const;
 
+  // The beads the patch has printed so far (not owned; nullptr: none), checked beside the
+  // surfaces printed before it: plan_patch adds each stroke once its axes are final.
+  void set_printed(const PrintedBeads* beads) { printed_ = beads; }
+
+  // The stroke being planned, as beads (not owned; nullptr: none): a point is checked against
+  // its beads laid more than `laying` (mm of path, s_d: the bead being laid, as the verifier
+  // leaves it out) before the point, at_arc() telling where the point is.
+  void set_own(const PrintedBeads* stroke, double laying) { own_ = stroke, laying_ = laying; }
+  // The path length of the point checked next along the stroke set_own gave, mm.
+  void at_arc(double arc) const { own_up_to_ = arc - laying_; }
+
   // Bounded triangle and plate queries check() has made so far (the cost figure of the report).
   std::size_t queries() const { return queries_; }
 
@@ -83,6 +96,10 @@ class HeadClearance {
   const machine::HeadChecker* checker_;
   machine::BuildPlate plate_;
   const machine::MachineOptions* table_;
+  const PrintedBeads* printed_ = nullptr;
+  const PrintedBeads* own_ = nullptr;
+  double laying_ = 0;
+  mutable double own_up_to_ = -1;  // at_arc's: the own stroke's beads laid up to here count
   mutable std::size_t queries_ = 0;
   mutable std::vector<const part::TriangleHierarchy*> near_;  // scratch: surfaces within reach of one pose
 };

@@ -207,6 +207,14 @@ std::vector<Pass> plan_patch(const LayerPatchView& patch, const Vec3& start, con
   }
   const std::vector<Vec3> pattern =
       patch.clearance ? cap_directions(o.axis_cone.max_off_support, o.axis_candidates) : std::vector<Vec3>{};
+  // The head clears what the patch has printed so far too: each stroke's beads join the
+  // obstacles once its axes are final (earlier strokes of the pass, earlier passes).
+  std::optional<HeadClearance> clearance;
+  PrintedBeads printed;
+  if (patch.clearance) {
+    clearance.emplace(*patch.clearance);
+    clearance->set_printed(&printed);
+  }
   std::vector<Pass> passes;
   for (int j = 1; j <= n; ++j) {
     Pass pass;
@@ -223,9 +231,16 @@ std::vector<Pass> plan_patch(const LayerPatchView& patch, const Vec3& start, con
       const std::vector<Vec3> raw_axes = s.axes;  // q' -> q per point
       s.axes = smoothed_axes(s.axes, o.smoothing_half_window);
       steer_axes(s, raw_axes, pass, si, o.axis_cone, st);
-      if (patch.clearance)
-        clear_stroke_axes(s, raw_axes, o.smoothing_half_window, pattern, o.axis_cone, *patch.clearance, pass, si,
-                          st.clearance);
+      if (clearance) {
+        // Its own beads as its axes are before clearance (a bead's centre moves τ/2 sin of the
+        // axis's change, well within the collision tolerance for the changes made).
+        PrintedBeads own;
+        own.add(s, st.bead_width);
+        clearance->set_own(&own, o.step_over);
+        clear_stroke_axes(s, raw_axes, o.smoothing_half_window, pattern, o.axis_cone, *clearance, pass, si, st.clearance);
+        clearance->set_own(nullptr, 0);
+        printed.add(s, st.bead_width);
+      }
       for (const Vec3& a : s.axes) st.max_tilt = std::max(st.max_tilt, angle_between(a, Vec3::UnitZ()));
       st.max_turn_smoothed = std::max(st.max_turn_smoothed, max_turn_angle(s.axes));
       assign_extrusion(s, st.bead_width, o.filament_diameter);
