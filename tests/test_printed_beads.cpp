@@ -31,6 +31,18 @@ path::Stroke straight(double x0, double x1, double y, double z, double tau) {
   return s;
 }
 
+// The nozzle cone alone (tip radius 0.5, 30°, 10 mm) and its check against nothing printed.
+struct ConeClearance {
+  machine::HeadChecker checker{[] {
+    machine::Printhead cone;
+    cone.block.reset();
+    cone.carriage.reset();
+    return cone;
+  }(), machine::HeadCheckOptions{}};
+  machine::BuildPlate plate;
+  path::HeadClearance clearance{{}, checker, plate};
+};
+
 }  // namespace
 
 // A bead 0.4 mm thick and 0.6 wide under the line z = 1: nothing above its top (the tip's
@@ -62,12 +74,8 @@ TEST(PrintedBeads, AStraightBeadLiesUnderItsTipOneWidthAcross) {
 // it is clear. Without the patch's beads, nothing is printed and the head is clear: what the
 // path stage checked before the current pass's strokes counted.
 TEST(PrintedBeads, TheHeadClearsTheCurrentPassesEarlierStrokes) {
-  machine::Printhead cone;
-  cone.block.reset();
-  cone.carriage.reset();
-  const machine::HeadChecker checker(cone, machine::HeadCheckOptions{});
-  const machine::BuildPlate plate;
-  path::HeadClearance clearance({}, checker, plate);
+  ConeClearance c;
+  path::HeadClearance& clearance = c.clearance;
   const Vec3 tip(0, 0, 1);
   EXPECT_EQ(clearance.check(tip, Vec3::UnitZ()), path::HeadHit::none);
   const double reach = 0.5 + 5.2 * std::tan(30 * kDeg) - 0.25 / std::cos(30 * kDeg);  // at the bead's top, 5.2 mm up
@@ -88,12 +96,8 @@ TEST(PrintedBeads, TheHeadClearsTheCurrentPassesEarlierStrokes) {
 // |x| < 1.66 at that height; a point is checked against what was laid more than s_d = 0.5 mm of
 // path before it: nothing yet, the bead up to x = -2 (clear), up to x = 0 (a hit), all of it.
 TEST(PrintedBeads, AStrokeClearsItsOwnBeadsLaidBeforeThePoint) {
-  machine::Printhead cone;
-  cone.block.reset();
-  cone.carriage.reset();
-  const machine::HeadChecker checker(cone, machine::HeadCheckOptions{});
-  const machine::BuildPlate plate;
-  path::HeadClearance clearance({}, checker, plate);
+  ConeClearance c;
+  path::HeadClearance& clearance = c.clearance;
   path::PrintedBeads own;
   own.add(straight(-5, 5, 3, 6.2, 0.4), 0.5);
   clearance.set_own(&own, 0.5);
