@@ -111,3 +111,21 @@ TEST(PrintedBeads, AStrokeClearsItsOwnBeadsLaidBeforeThePoint) {
   clearance.set_own(nullptr, 0);
   EXPECT_EQ(clearance.check(tip, Vec3::UnitZ()), path::HeadHit::none);
 }
+
+// Between two points: a bead 8 mm straight above the tip is in the upright cone but 60° off
+// either axis leaning ±60° about y (beyond the half-angle 30°), so both end poses are clear and
+// the head turning from one to the other passes upright through it: check_between finds it at
+// the poses between; two points both leaning +60° are clear between too.
+TEST(PrintedBeads, TheHeadTurningBetweenTwoClearPosesSweepsThroughABead) {
+  ConeClearance c;
+  path::PrintedBeads above;
+  above.add(straight(-0.5, 0.5, 0, 9, 0.4), 0.5);
+  c.clearance.set_printed(&above);
+  const Vec3 left(-std::sin(60 * kDeg), 0, std::cos(60 * kDeg)), right(std::sin(60 * kDeg), 0, std::cos(60 * kDeg));
+  const std::vector<Vec3> tips{Vec3(0, -0.15, 1), Vec3(0, 0.15, 1)};
+  EXPECT_EQ(c.clearance.check(tips[0], left), path::HeadHit::none);
+  EXPECT_EQ(c.clearance.check(tips[1], right), path::HeadHit::none);
+  EXPECT_EQ(c.clearance.check(Vec3(0, 0, 1), Vec3::UnitZ()), path::HeadHit::material);
+  EXPECT_EQ(c.clearance.check_between(c.clearance.motion(tips, {left, right}, {}), 1), path::HeadHit::material);
+  EXPECT_EQ(c.clearance.check_between(c.clearance.motion(tips, {right, right}, {}), 1), path::HeadHit::none);
+}

@@ -47,6 +47,57 @@ namespace {
 Vec3 towards(const Vec3& a, const Vec3& b, double f) {
   return (Eigen::Quaterniond::Identity().slerp(f, Eigen::Quaterniond::FromTwoVectors(a, b)) * a).normalized();
 }
+// The head between consecutive points, as the machine moves it (HeadClearance::check_between):
+// an axis changed for clearance next to one that was not turns the head through material that
+// neither end pose meets (the kitten's ears: 20-65° within 0.3 mm, the block sweeping through
+// the layer below). Where a segment hits, its end takes its start's axis, or its start its
+// end's, if that leaves both points and the segments about them clear; else the end point is
+// unresolved.
+void check_sweeps(Stroke& s, const AxisCone& cone, const HeadClearance& clearance, const std::vector<double>& arc,
+                  std::vector<bool>& reported, const Pass& pass, std::size_t stroke_index, ClearanceFigures& fig) {
+  const std::size_t n = s.size();
+  std::vector<machine::Branch> solutions = clearance.stroke_solution(s.axes, s.clear_branches).branches;
+  HeadClearance::StrokeMotion m = clearance.motion(s.positions, s.axes, solutions);
+  // Segment i (from point i-1 to i) clear, the own beads counted as the verifier does: laid
+  // before the move's start less the laying length.
+  const auto segment_clear = [&](const HeadClearance::StrokeMotion& motion, std::size_t i) {
+    if (i == 0 || i >= n) return true;
+    clearance.at_arc(arc[i - 1]);
+    return clearance.check_between(motion, i) == HeadHit::none;
+  };
+  for (std::size_t i = 1; i < n; ++i) {
+    if (segment_clear(m, i)) continue;
+    ++fig.sweeps_hit;
+    bool repaired = false;
+    for (const auto [from, to] : {std::pair{i - 1, i}, std::pair{i, i - 1}}) {
+      if (s.axes[to] == s.axes[from] || angle_between(s.axes[from], Vec3::UnitZ()) > cone.max_tilt) continue;
+      Stroke trial = s;
+      trial.axes[to] = s.axes[from];
+      clearance.at_arc(arc[to]);
+      trial.clear_branches[to] = clearance.branches(trial.positions[to], trial.axes[to]).clear;
+      const std::vector<machine::Branch> sol = clearance.stroke_solution(trial.axes, trial.clear_branches).branches;
+      // Not where it moves the stroke's solution elsewhere (segments checked already would change).
+      bool same = sol.size() == solutions.size();
+      for (std::size_t k = 0; same && k < sol.size(); ++k) same = k == to || sol[k] == solutions[k];
+      if (!same) continue;
+      if (!sol.empty() && !machine::clear_in(trial.clear_branches[to], sol[to])) continue;
+      if (sol.empty() && trial.clear_branches[to] == 0) continue;
+      const HeadClearance::StrokeMotion tm = clearance.motion(trial.positions, trial.axes, sol);
+      if (!segment_clear(tm, to) || !segment_clear(tm, to + 1)) continue;
+      s = std::move(trial);
+      solutions = sol;
+      m = tm;
+      repaired = true;
+      ++fig.sweeps_repaired;
+      break;
+    }
+    if (!repaired && !reported[i]) {
+      reported[i] = true;
+      fig.unresolved.push_back({pass.order, pass.patch, pass.pass, pass.pass_count, stroke_index, i, s.positions[i], HeadHit::material});
+    }
+  }
+}
+
 }  // namespace
 
 void clear_stroke_axes(Stroke& s, const std::vector<Vec3>& support, int half_window, const std::vector<Vec3>& pattern,
@@ -139,6 +190,7 @@ void clear_stroke_axes(Stroke& s, const std::vector<Vec3>& support, int half_win
     }
     if (!moved) break;
   }
+  check_sweeps(s, cone, clearance, arc, reported, pass, stroke_index, fig);
   for (std::size_t i = 0; i < n; ++i) {
     const double change = angle_between(s.axes[i], paper[i]);
     if (change > 0) ++fig.changed;

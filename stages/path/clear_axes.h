@@ -45,6 +45,8 @@ struct ClearanceFigures {
   std::size_t changed = 0;     // points whose axis differs from the paper's
   double max_change = 0;       // rad, largest angle between an axis and the paper's
   std::size_t queries = 0;     // bounded triangle queries
+  std::size_t sweeps_hit = 0;       // segments whose head hits between their end poses (check_between)
+  std::size_t sweeps_repaired = 0;  // of those, cleared by one end taking the other's axis
   std::vector<UnresolvedAxis> unresolved;
 };
 

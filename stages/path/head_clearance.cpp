@@ -87,4 +87,36 @@ BranchClearance HeadClearance::branches(const Vec3& tip, const Vec3& axis) const
   return out;
 }
 
+HeadClearance::StrokeMotion HeadClearance::motion(const std::vector<Vec3>& tips, const std::vector<Vec3>& axes,
+                                                  const std::vector<machine::Branch>& solutions) const {
+  StrokeMotion m;
+  if (table_ && solutions.size() == tips.size()) {
+    std::vector<machine::ToolPose> poses;
+    for (std::size_t i = 0; i < tips.size(); ++i) poses.push_back({tips[i], axes[i].normalized()});
+    machine::TableMotion t = machine::table_motion(poses, std::nullopt, *table_, solutions);
+    if (!t.failed) {
+      m.poses = std::move(t.poses);
+      m.joints = std::move(t.joints);
+      return m;
+    }
+  }
+  for (std::size_t i = 0; i < tips.size(); ++i) m.poses.push_back({tips[i], axes[i].normalized(), std::nullopt});
+  return m;
+}
+
+HeadHit HeadClearance::check_between(const StrokeMotion& m, std::size_t i) const {
+  machine::HeadPose a = m.poses[i - 1], b = m.poses[i];
+  const bool table = !m.joints.empty() && !machine::singular_axis(a.axis, *table_) && !machine::singular_axis(b.axis, *table_);
+  if (!table) a.x.reset(), b.x.reset();
+  const int steps = table ? checker_->sweep_steps(a, b, sweep_tolerance_, machine::table_turn(m.joints[i - 1], m.joints[i]))
+                          : checker_->sweep_steps(a, b, sweep_tolerance_);
+  for (int k = 1; k < steps; ++k) {
+    const double f = double(k) / steps;
+    const machine::HeadPose pose =
+        table ? machine::table_between(a.tip, b.tip, m.joints[i - 1], m.joints[i], f, *table_) : machine::interpolate(a, b, f);
+    if (const HeadHit h = check_pose(pose); h != HeadHit::none) return h;
+  }
+  return HeadHit::none;
+}
+
 }  // namespace isolayer::path

@@ -72,6 +72,27 @@ class HeadClearance {
   // Which solutions keep the head clear at this pose (see above).
   BranchClearance branches(const Eigen::Vector3d& tip, const Eigen::Vector3d& axis) const;
 
+  // The head's poses along a stroke as the machine prints it: with a table, each point's
+  // orientation in its solution (table_motion with `solutions`, machine::stroke_solution's)
+  // and the joints; without, the swept head (no orientation).
+  struct StrokeMotion {
+    std::vector<machine::HeadPose> poses;
+    std::vector<machine::JointPose> joints;  // empty without a table (or where it has no solution)
+  };
+  StrokeMotion motion(const std::vector<Eigen::Vector3d>& tips, const std::vector<Eigen::Vector3d>& axes,
+                      const std::vector<machine::Branch>& solutions) const;
+
+  // Whether the head stays clear between points i-1 and i of `m` (the ends not checked again):
+  // at the poses the verifier checks too (HeadChecker::sweep_steps for `sweep_tolerance`; the
+  // controller's interpolation of the joints with a table, table_between, else interpolate).
+  // The own stroke's beads count as laid up to the path length at_arc() gave last. Within the
+  // singular zone (either end held near vertical, its turn decided by post) the swept head.
+  HeadHit check_between(const StrokeMotion& m, std::size_t i) const;
+
+  // mm: the sweep between points checked at poses no head point moves more than twice this
+  // between (machine.sweep_tolerance_mm, whose default this is until path's main sets it).
+  void set_sweep_tolerance(double mm) { sweep_tolerance_ = mm; }
+
   // The beads the patch has printed so far (not owned; nullptr: none), checked beside the
   // surfaces printed before it: plan_patch adds each stroke once its axes are final.
   void set_printed(const PrintedBeads* beads) { printed_ = beads; }
@@ -99,7 +120,8 @@ class HeadClearance {
   const PrintedBeads* printed_ = nullptr;
   const PrintedBeads* own_ = nullptr;
   double laying_ = 0;
-  mutable double own_up_to_ = -1;  // at_arc's: the own stroke's beads laid up to here count
+  mutable double own_up_to_ = -1;
+  double sweep_tolerance_ = 0.25;  // at_arc's: the own stroke's beads laid up to here count
   mutable std::size_t queries_ = 0;
   mutable std::vector<const part::TriangleHierarchy*> near_;  // scratch: surfaces within reach of one pose
 };

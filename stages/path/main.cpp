@@ -43,6 +43,7 @@ std::string clearance_report(const std::vector<path::PatchStatistics>& st, bool 
   path::ClearanceFigures t;
   for (const auto& s : st) {
     t.checked += s.clearance.checked, t.changed += s.clearance.changed, t.queries += s.clearance.queries;
+    t.sweeps_hit += s.clearance.sweeps_hit, t.sweeps_repaired += s.clearance.sweeps_repaired;
     t.max_change = std::max(t.max_change, s.clearance.max_change);
     t.unresolved.insert(t.unresolved.end(), s.clearance.unresolved.begin(), s.clearance.unresolved.end());
   }
@@ -64,6 +65,8 @@ std::string clearance_report(const std::vector<path::PatchStatistics>& st, bool 
                             {"max_axis_change_deg", t.max_change * 180 / M_PI},
                             {"unresolved", t.unresolved.size()},
                             {"unresolved_points", named},
+                            {"segments_hit_between_points", t.sweeps_hit},
+                            {"segments_repaired", t.sweeps_repaired},
                             {"queries", t.queries}};
   j["collision"] = {{"checked", t.checked},
                      {"repaired", t.changed},
@@ -180,6 +183,7 @@ void run(const StageContext& ctx) {
           for (std::size_t m = 0; m < n && layers.order[by_order[m]] <= layers.order[i]; ++m)
             if (m != k && printed[m]) before.push_back(&*printed[m]);
           head_clearance.emplace(std::move(before), head, m.plate, table ? &*table : nullptr);
+          head_clearance->set_sweep_tolerance(m.sweep_tolerance);
         }
         path::LayerPatchView view{layers.order[i], layers.delta[i], static_cast<int>(i), &layers.meshes[i],
                                   &layers.on_boundary[i], &layers.support[i], layers.order[i] == first_order,

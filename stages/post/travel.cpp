@@ -315,6 +315,7 @@ class Planner {
 
   struct Waypoint {
     Vec3 tip, axis;
+    int turns = 0;  // whole turns the table makes on the leg to here (MovePlan::turns)
   };
   using Route = std::vector<Waypoint>;
 
@@ -335,19 +336,21 @@ class Planner {
   // and of the plate: oriented as the table's rotary solution turns it (from the joints after
   // the last pose, the waypoints with waypoint_branch), the legs sampled as the controller
   // moves its joints (table_between, table_turn's bound); the swept head without a table.
-  // The waypoint whose leg in unwinds the table's whole turns (MovePlan::turns): the end of
-  // the highest leg (the greatest lower end, the first of equals), clearest of the part; 0 for
-  // a route of one waypoint (the first travel: the turns precede the first pose).
-  static std::size_t unwinding_leg(const Route& route) {
+  // The route with the table's whole turns (MovePlan::turns) on its highest leg (the greatest
+  // lower end, the first of equals), clearest of the part; on the one waypoint of a route of
+  // one (the first travel: the turns precede the first pose). Set on the route as travelled,
+  // before any points are added to check it, so that the check turns the table where the
+  // machine file does.
+  static Route with_turns(Route route, int turns) {
     std::size_t best = 0;
     double best_z = -std::numeric_limits<double>::infinity();
     for (std::size_t i = 1; i < route.size(); ++i)
       if (const double z = std::min(route[i - 1].tip.z(), route[i].tip.z()); z > best_z) best_z = z, best = i;
-    return best;
+    if (!route.empty()) route[best].turns = turns;
+    return route;
   }
 
-  // `turns`: the whole turns the table unwinds on the way, on unwinding_leg.
-  bool clear_route(const Route& route, machine::Branch branch, int turns) {
+  bool clear_route(const Route& route, machine::Branch branch) {
     for (std::size_t i = 1; i < route.size(); ++i)
       if (!space_.clear(route[i - 1].tip, route[i].tip)) return false;
     if (!o_.head) return true;
@@ -359,8 +362,8 @@ class Planner {
         poses.push_back({w.tip, w.axis});
         branches.push_back(waypoint_branch(w.axis, route.back().axis, branch));
       }
-      std::vector<int> leg_turns(route.size(), 0);
-      leg_turns[unwinding_leg(route)] = turns;
+      std::vector<int> leg_turns;
+      for (const Waypoint& w : route) leg_turns.push_back(w.turns);
       const machine::TableMotion t = machine::table_motion(poses, joints_, *o_.table, branches, leg_turns);
       if (t.failed) return false;  // beyond the machine's reach
       for (std::size_t i = 1; i < route.size(); ++i) {
@@ -394,16 +397,19 @@ class Planner {
   // travel and keep the G*-code simple, then the search through free space.
   Route transit(const Here& a, const Here& b, machine::Branch branch, int turns) {
     if (auto route = lifted_straight(a, b, branch, turns)) return *route;
-    const Route top = over_the_top(a, b);
+    const Route top = with_turns(over_the_top(a, b), turns);
     const double top_lift = top[1].tip.z() - std::min(a.tip.z(), b.tip.z());
-    if (clear_route(top, branch, turns)) {
+    if (clear_route(top, branch)) {
       ++plan_.stats.over_the_top;
       plan_.stats.max_lift_mm = std::max(plan_.stats.max_lift_mm, top_lift);
       return top;
     }
-    if (auto route = searched(a, b); route && clear_route(*route, branch, turns)) {  // the search keeps the tip clear
-      ++plan_.stats.searched;
-      return *route;
+    if (auto route = searched(a, b)) {
+      *route = with_turns(std::move(*route), turns);
+      if (clear_route(*route, branch)) {  // the search keeps the tip clear
+        ++plan_.stats.searched;
+        return *route;
+      }
     }
     // No clear route: counted and named; the travel goes over the top all the same.
     ++plan_.stats.unresolved;
@@ -416,9 +422,9 @@ class Planner {
   std::optional<Route> lifted_straight(const Here& a, const Here& b, machine::Branch branch, int turns) {
     const double l = o_.lift_mm;
     for (double h = l; h <= o_.max_lift_mm * (1 + 1e-9); h *= 2) {
-      const Route route = {{a.tip + h * a.axis, a.axis}, {b.tip + h * b.axis, b.axis}};
+      const Route route = with_turns({{a.tip + h * a.axis, a.axis}, {b.tip + h * b.axis, b.axis}}, turns);
       const Route checked = h > l ? Route{{a.tip + l * a.axis, a.axis}, route[0], route[1], {b.tip + l * b.axis, b.axis}} : route;
-      if (!clear_route(checked, branch, turns)) continue;
+      if (!clear_route(checked, branch)) continue;
       if (h > l) ++plan_.stats.lifted_higher;
       plan_.stats.max_lift_mm = std::max(plan_.stats.max_lift_mm, h);
       return route;
@@ -494,12 +500,12 @@ class Planner {
   // across (lifted clear of the stroke left) or, on the first travel, before the first pose.
   void travel_to(const Vec3& tip, const Vec3& axis, machine::Branch branch, int turns) {
     const Here to{tip, axis};
-    const Route route = here_ ? transit(*here_, to, branch, turns) : Route{{tip + o_.lift_mm * axis, axis}};
+    const Route route = here_ ? transit(*here_, to, branch, turns) : with_turns({{tip + o_.lift_mm * axis, axis}}, turns);
     plan_.stats.unwound += turns != 0;
     Vec3 at = here_ ? here_->tip : route.front().tip;
     for (std::size_t i = 0; i < route.size(); ++i) {
       const Waypoint& w = route[i];
-      push(Move::Kind::Travel, w.tip, w.axis, 0, waypoint_branch(w.axis, axis, branch), i == unwinding_leg(route) ? turns : 0);
+      push(Move::Kind::Travel, w.tip, w.axis, 0, waypoint_branch(w.axis, axis, branch), w.turns);
       plan_.stats.travel_length_mm += (w.tip - at).norm();
       at = w.tip;
     }
