@@ -4,10 +4,10 @@ add_executable(isolayer-bench-field bench_field.cpp)
 target_link_libraries(isolayer-bench-field PRIVATE isolayer_field isolayer_meshio CLI11::CLI11)
 
 # isolayer-bench-kernels: Google Benchmark micro-benchmarks of the hot kernels (geodesic solve,
-# grid thickness queries, harmonic solve, ring extraction).
+# grid thickness queries, printed-part growth, advancing front, harmonic solve, ring extraction).
 find_package(benchmark REQUIRED)
 add_executable(isolayer-bench-kernels bench_kernels.cpp)
-target_link_libraries(isolayer-bench-kernels PRIVATE isolayer_meshio isolayer_printed_part isolayer_harmonic isolayer_path
+target_link_libraries(isolayer-bench-kernels PRIVATE isolayer_meshio isolayer_printed_part isolayer_fill isolayer_harmonic isolayer_path
   isolayer_test_support benchmark::benchmark)
 # The benchmarks measure the public models beside the repository (not needed to build or test);
 # ISOLAYER_MODELS in the environment names another folder.

@@ -2,6 +2,10 @@
 //   geodesic solve      heat_geodesics on bunny.obj (ISOLAYER_MODELS_DIR) from its lowest vertices
 //   thickness queries   PrintedPart::exact_distance 0.3-1.5 mm above a rippled layer of radius 30 mm
 //                       with 1 mm and 0.25 mm edges (voxel 0.6 mm, band 2 mm), per query
+//   printed part add    PrintedPart::add_surface of a second 9,800-triangle layer 0.3 mm over the
+//                       first (60 x 60 mm; voxel 0.15 mm, band 2 mm), with the grid and without
+//   advancing front     fill::advancing_front of a disk of radius 10 with 100 boundary points
+//                       (target edge = their spacing), front and Delaunay flips
 //   harmonic solve      harmonic_layer of a 4,800-vertex planar disk onto a saddle contour
 //   ring extraction     path::rings of a 4,800-vertex layer disk (19 rings at s_d = 1 mm)
 // Run: build/bin/isolayer-bench-kernels [--benchmark_filter=...]
@@ -9,8 +13,10 @@
 
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <random>
 
+#include "advancing_front.h"
 #include "harmonic.h"
 #include "heat_geodesics.h"
 #include "mesh_geometry.h"
@@ -64,6 +70,37 @@ void thickness_queries(benchmark::State& state) {
   state.counters["triangles"] = double(layer.F.rows());
 }
 
+// The former PrintedPart.Benchmark test's layers: 70 x 70 cells over 60 x 60 mm, rippled.
+TriangleMesh rippled_square(double dz) {
+  return test::height_field(0, 60, 0, 60, 70, 70, [dz](double x, double y) { return dz + 1.5 * std::sin(x / 7) * std::cos(y / 9); });
+}
+
+void printed_part_add(benchmark::State& state) {
+  const TriangleMesh first = rippled_square(0), second = rippled_square(0.3);
+  const Points3 up0 = face_normals(first), up1 = face_normals(second);
+  for (auto _ : state) {
+    state.PauseTiming();
+    part::PrintedPart part({0.15, 2.0, state.range(0) != 0});
+    part.add_surface(first, up0);
+    state.ResumeTiming();
+    part.add_surface(second, up1);
+    benchmark::DoNotOptimize(part.triangle_count());
+  }
+  state.counters["triangles"] = double(second.F.rows());
+}
+
+void advancing_front_disk(benchmark::State& state) {
+  const int n = 100;
+  fill::PolygonWithHoles disk;
+  disk.loops.emplace_back(n, 2);
+  for (int i = 0; i < n; ++i) disk.loops[0].row(i) << 10 * std::cos(2 * std::numbers::pi * i / n), 10 * std::sin(2 * std::numbers::pi * i / n);
+  fill::AdvancingFrontOptions o;
+  o.target_edge = 2 * 10 * std::sin(std::numbers::pi / n);
+  std::size_t triangles = 0;
+  for (auto _ : state) triangles = std::size_t(fill::advancing_front(disk, o).triangles.rows());
+  state.counters["triangles"] = double(triangles);
+}
+
 void harmonic_solve(benchmark::State& state) {
   const TriangleMesh disk = test::disk(20, 40);
   fill::PlanarMesh planar;
@@ -91,6 +128,8 @@ void ring_extraction(benchmark::State& state) {
 
 BENCHMARK(geodesic_solve)->Unit(benchmark::kMillisecond);
 BENCHMARK(thickness_queries)->ArgsProduct({{30, 120}, {1, 0}})->ArgNames({"rings", "grid"})->Unit(benchmark::kMicrosecond);
+BENCHMARK(printed_part_add)->Arg(1)->Arg(0)->ArgName("grid")->Unit(benchmark::kMillisecond);
+BENCHMARK(advancing_front_disk)->Unit(benchmark::kMillisecond);
 BENCHMARK(harmonic_solve)->Unit(benchmark::kMillisecond);
 BENCHMARK(ring_extraction)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

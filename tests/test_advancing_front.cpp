@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <initializer_list>
 #include <iomanip>
@@ -181,7 +180,6 @@ void expect_delaunay(const PlanarMesh& m) {
 struct CaseResult {
   PlanarMesh mesh;
   double fraction20 = 0;
-  double seconds = 0;
 };
 
 // Triangulates without and with flips, checks both, and prints the quality figures.
@@ -196,9 +194,7 @@ CaseResult run_case(const std::string& name, const PolygonWithHoles& poly, doubl
     expect_valid_triangulation(poly, raw);
   }
   o.delaunay_flips = true;
-  const auto start = std::chrono::steady_clock::now();
   CaseResult r{advancing_front(poly, o)};
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   SCOPED_TRACE(name);
   expect_conventions(poly, r.mesh);
   expect_valid_triangulation(poly, r.mesh);
@@ -209,8 +205,7 @@ CaseResult run_case(const std::string& name, const PolygonWithHoles& poly, doubl
   std::cout << std::fixed << std::setprecision(1) << "[advancing_front] " << name << ": "
             << r.mesh.vertices.rows() << " vertices, " << r.mesh.triangles.rows() << " triangles, "
             << 100 * r.fraction20 << "% with min angle >= 20 deg (before flips "
-            << 100 * fraction_at_least_20deg(raw) << "%), smallest angle " << min_angle * 180 / kPi << " deg, "
-            << std::setprecision(2) << 1e3 * r.seconds << " ms\n";
+            << 100 * fraction_at_least_20deg(raw) << "%), smallest angle " << min_angle * 180 / kPi << " deg\n";
   return r;
 }
 
@@ -252,16 +247,6 @@ TEST(AdvancingFront, Disk) {
   const auto disk = single(circle(0, 0, 10, 100));
   const auto r = run_case("disk r 10, 100 points, target = spacing", disk, spacing);
   EXPECT_GE(r.fraction20, 0.9);
-  AdvancingFrontOptions o;
-  o.target_edge = spacing;
-  double best = 1e9;
-  for (int i = 0; i < 10; ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    (void)advancing_front(disk, o);
-    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  }
-  std::cout << "[advancing_front] 100-point disk, front and flips: best of 10 runs " << std::setprecision(2)
-            << 1e3 * best << " ms\n";
 }
 
 TEST(AdvancingFront, LShape) {

@@ -6,7 +6,6 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -17,6 +16,7 @@
 
 #include "mesh.h"
 #include "printed_part.h"
+#include "shapes.h"
 
 namespace {
 
@@ -50,20 +50,7 @@ Points3 oriented_normals(const TriangleMesh& m, const std::function<Vec3(const V
 Surface height_field(double x0, double x1, double y0, double y1, int nx, int ny,
                      const std::function<double(double, double)>& f) {
   Surface s;
-  s.mesh.V.resize((nx + 1) * (ny + 1), 3);
-  for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i) {
-      const double x = x0 + (x1 - x0) * i / nx, y = y0 + (y1 - y0) * j / ny;
-      s.mesh.V.row(j * (nx + 1) + i) << x, y, f(x, y);
-    }
-  s.mesh.F.resize(2 * nx * ny, 3);
-  int k = 0;
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const int v00 = j * (nx + 1) + i, v10 = v00 + 1, v01 = v00 + nx + 1, v11 = v01 + 1;
-      s.mesh.F.row(k++) << v00, v10, v11;
-      s.mesh.F.row(k++) << v00, v11, v01;
-    }
+  s.mesh = isolayer::test::height_field(x0, x1, y0, y1, nx, ny, f);
   s.normals = oriented_normals(s.mesh, [](const Vec3&) { return Vec3(0, 0, 1); });
   return s;
 }
@@ -241,25 +228,19 @@ std::vector<Vec3> points_in_band(const BruteForce& bf, double band, int n, std::
   return pts;
 }
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 // ---- (1) flat layer ----
 
-TEST(PrintedPart, FlatLayerExactAndSampled) {
+TEST(PrintedPart, FlatLayerExact) {
   const PrintedPartOptions opt;  // voxel 0.15, band 2.0
   PrintedPart part(opt);
   add(part, nullptr, flat_square());
   EXPECT_EQ(part.triangle_count(), 2u);
-  EXPECT_GT(part.active_voxels(), 0u);
   for (const double h : {0.3, 0.7, 1.5, 0.01, 0.05, 1.99}) {
     for (const Vec3& xy : {Vec3(0, 0, 0), Vec3(0.031, -0.077, 0), Vec3(3.3, 4.1, 0)}) {
       const Vec3 p = xy + Vec3(0, 0, h);
       const Thickness t = part.exact_distance(p);
       EXPECT_FALSE(t.beyond_band) << h;
       EXPECT_NEAR(t.distance, h, 1e-9) << h;
-      EXPECT_LE(std::abs(part.sampled_distance(p) - h), 0.5 * opt.voxel_size + 1e-6) << h;
     }
   }
   for (const double h : {-0.4, -0.02, -1.2}) {
@@ -267,7 +248,6 @@ TEST(PrintedPart, FlatLayerExactAndSampled) {
     const Thickness t = part.exact_distance(p);
     EXPECT_FALSE(t.beyond_band);
     EXPECT_NEAR(t.distance, h, 1e-9) << h;  // below the layer: negative
-    EXPECT_LE(std::abs(part.sampled_distance(p) - std::abs(h)), 0.5 * opt.voxel_size + 1e-6);
   }
   // Beside the square (closest point on its edge x = 10): exact to the edge.
   const Thickness side = part.exact_distance(Vec3(10.6, 0, 0.8));
@@ -286,7 +266,7 @@ TEST(PrintedPart, CurvedLayersMatchBruteForce) {
 
   std::vector<Truth> truth;
   const auto pts = points_in_band(bf, opt.band, 2000, 12345, &truth);
-  double max_exact_err = 0, max_sampled_err = 0, max_sampled_err_near = 0;
+  double max_exact_err = 0;
   int sign_checked = 0, sign_wrong = 0;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const Thickness t = part.exact_distance(pts[i]);
@@ -299,18 +279,12 @@ TEST(PrintedPart, CurvedLayersMatchBruteForce) {
       ++sign_checked;
       if ((t.distance < 0 ? -1 : 1) != truth[i].sign) ++sign_wrong;
     }
-    const double se = std::abs(part.sampled_distance(pts[i]) - truth[i].distance);
-    max_sampled_err = std::max(max_sampled_err, se);
-    if (truth[i].distance < opt.voxel_size) max_sampled_err_near = std::max(max_sampled_err_near, se);
-    EXPECT_LE(se, 0.6 * opt.voxel_size) << "point " << i << " truth " << truth[i].distance;
   }
   EXPECT_EQ(sign_wrong, 0) << "of " << sign_checked;
   EXPECT_GT(sign_checked, 1900);
   std::cout << "[ stats    ] " << pts.size() << " points, " << part.triangle_count()
             << " triangles: max |exact - brute force| = " << max_exact_err
-            << " mm; max |sampled - truth| = " << max_sampled_err / opt.voxel_size
-            << " voxel (" << max_sampled_err_near / opt.voxel_size
-            << " voxel for truth < 1 voxel); signs checked " << sign_checked << std::endl;
+            << " mm; signs checked " << sign_checked << std::endl;
 }
 
 // Outside the band the per-surface trees answer: still exact, still signed, and the
@@ -429,8 +403,6 @@ TEST(PrintedPart, BeyondBand) {
     const Thickness t = empty.exact_distance(Vec3(0, 0, 0));
     EXPECT_TRUE(t.beyond_band);
     EXPECT_EQ(t.distance, opt.band);
-    EXPECT_EQ(empty.sampled_distance(Vec3(0, 0, 0)), opt.band);
-    EXPECT_EQ(empty.active_voxels(), 0u);
     EXPECT_EQ(empty.triangle_count(), 0u);
   }
   PrintedPart part(opt);
@@ -446,7 +418,6 @@ TEST(PrintedPart, BeyondBand) {
     EXPECT_TRUE(t.beyond_band) << p.transpose();
     EXPECT_TRUE(t.found);
     EXPECT_NEAR(t.distance, d, 1e-9 * std::max(1.0, std::abs(d))) << p.transpose();
-    EXPECT_EQ(part.sampled_distance(p), opt.band) << p.transpose();
   }
   // Just inside.
   const Thickness in = part.exact_distance(Vec3(0, 0, 1.95));
@@ -454,9 +425,7 @@ TEST(PrintedPart, BeyondBand) {
   EXPECT_NEAR(in.distance, 1.95, 1e-9);
   // Non-finite queries are refused, not answered.
   EXPECT_THROW(part.exact_distance(Vec3(std::nan(""), 0, 0)), std::invalid_argument);
-  EXPECT_EQ(part.sampled_distance(Vec3(std::nan(""), 0, 0)), opt.band);
   EXPECT_TRUE(part.exact_distance(Vec3(1e300, 0, 0)).beyond_band);  // not addressable in the grid
-  EXPECT_EQ(part.sampled_distance(Vec3(0, -1e300, 0)), opt.band);
   EXPECT_THROW(part.exact_distance(Vec3(0, 0, INFINITY)), std::invalid_argument);
 }
 
@@ -468,23 +437,10 @@ TEST(PrintedPart, IncrementalEqualsUnion) {
   PrintedPart inc(opt);
   BruteForce bf;
   add(inc, &bf, a);
-  const std::size_t voxels_a = inc.active_voxels();
   add(inc, &bf, b);
   PrintedPart once(opt);
   add(once, nullptr, concatenated(a, b));
-  PrintedPart only_b(opt);
-  add(only_b, nullptr, b);
   ASSERT_EQ(inc.triangle_count(), once.triangle_count());
-
-  const double rel = std::abs(double(inc.active_voxels()) - double(once.active_voxels())) /
-                     double(once.active_voxels());
-  std::cout << "[ stats    ] active voxels: A " << voxels_a << ", B alone "
-            << only_b.active_voxels() << ", A then B " << inc.active_voxels()
-            << ", A u B at once " << once.active_voxels() << " (relative difference " << rel
-            << ")" << std::endl;
-  EXPECT_LT(rel, 0.01);
-  EXPECT_GT(inc.active_voxels(), voxels_a);
-  EXPECT_LT(inc.active_voxels(), voxels_a + only_b.active_voxels());
 
   std::vector<Truth> truth;
   const auto pts = points_in_band(bf, opt.band, 1000, 777, &truth);
@@ -493,6 +449,7 @@ TEST(PrintedPart, IncrementalEqualsUnion) {
     ASSERT_FALSE(ti.beyond_band);
     EXPECT_NEAR(std::abs(ti.distance), truth[i].distance, 1e-9) << i;
     EXPECT_NEAR(ti.distance, to.distance, 1e-12) << i;
+    EXPECT_LT((ti.closest - to.closest).norm(), 1e-12) << i;
   }
 }
 
@@ -510,8 +467,6 @@ TEST(PrintedPart, DeterministicForAnyThreadCount) {
   one.execute([&] { build(serial); });
   build(parallel1);
   build(parallel2);
-  EXPECT_EQ(serial.active_voxels(), parallel1.active_voxels());
-  EXPECT_EQ(parallel1.active_voxels(), parallel2.active_voxels());
 
   std::mt19937_64 rng(99);
   std::uniform_real_distribution<double> ux(-2, 32), uz(-3, 6);
@@ -524,8 +479,8 @@ TEST(PrintedPart, DeterministicForAnyThreadCount) {
     ASSERT_EQ(s.beyond_band, p1.beyond_band);
     ASSERT_EQ(p1.distance, p2.distance);
     ASSERT_EQ(p1.beyond_band, p2.beyond_band);
-    ASSERT_EQ(serial.sampled_distance(p), parallel1.sampled_distance(p));
-    ASSERT_EQ(parallel1.sampled_distance(p), parallel2.sampled_distance(p));
+    ASSERT_EQ(s.closest, p1.closest);
+    ASSERT_EQ(p1.closest, p2.closest);
     inside += !s.beyond_band;
   }
   EXPECT_GT(inside, 5000);
@@ -533,63 +488,13 @@ TEST(PrintedPart, DeterministicForAnyThreadCount) {
   // Queries are const and may run concurrently: the same answers from a parallel loop.
   std::vector<Vec3> pts(20000);
   for (auto& p : pts) p = Vec3(ux(rng), ux(rng), uz(rng));
-  std::vector<double> exact(pts.size()), sampled(pts.size());
+  std::vector<double> exact(pts.size());
   tbb::parallel_for(std::size_t(0), pts.size(), [&](std::size_t i) {
     exact[i] = parallel1.exact_distance(pts[i]).distance;
-    sampled[i] = parallel1.sampled_distance(pts[i]);
   });
   for (std::size_t i = 0; i < pts.size(); ++i) {
     ASSERT_EQ(exact[i], serial.exact_distance(pts[i]).distance);
-    ASSERT_EQ(sampled[i], serial.sampled_distance(pts[i]));
   }
-}
-
-// ---- micro-benchmark (prints only) ----
-
-TEST(PrintedPart, Benchmark) {
-  const PrintedPartOptions opt;
-  // 70 x 70 cells = 9800 triangles over 60 x 60 mm, and a second such layer 0.3 mm above.
-  auto layer = [](double dz) {
-    return height_field(0, 60, 0, 60, 70, 70, [dz](double x, double y) {
-      return dz + 1.5 * std::sin(x / 7) * std::cos(y / 9);
-    });
-  };
-  const Surface s0 = layer(0), s1 = layer(0.3);
-  PrintedPart part(opt);
-  auto t0 = std::chrono::steady_clock::now();
-  part.add_surface(s0.mesh, s0.normals);
-  const double add_first = seconds_since(t0);
-  t0 = std::chrono::steady_clock::now();
-  part.add_surface(s1.mesh, s1.normals);
-  const double add_second = seconds_since(t0);
-
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> ux(0, 60), uz(-1.5, 1.5);
-  std::vector<Vec3> pts(100000);
-  for (auto& p : pts) {
-    p = Vec3(ux(rng), ux(rng), 0);
-    p.z() = 1.5 * std::sin(p.x() / 7) * std::cos(p.y() / 9) + uz(rng);
-  }
-  double sum = 0;
-  int beyond = 0;
-  t0 = std::chrono::steady_clock::now();
-  for (const auto& p : pts) {
-    const Thickness t = part.exact_distance(p);
-    sum += t.distance;
-    beyond += t.beyond_band;
-  }
-  const double t_exact = seconds_since(t0);
-  t0 = std::chrono::steady_clock::now();
-  for (const auto& p : pts) sum += part.sampled_distance(p);
-  const double t_sampled = seconds_since(t0);
-  std::cout << "[ bench    ] add_surface of " << s0.mesh.F.rows() << " triangles: first "
-            << add_first * 1e3 << " ms, second " << add_second * 1e3 << " ms; active voxels "
-            << part.active_voxels() << "\n"
-            << "[ bench    ] exact_distance: " << pts.size() / t_exact
-            << " queries/s; sampled_distance: " << pts.size() / t_sampled
-            << " queries/s (single thread; " << beyond << " beyond band; checksum " << sum
-            << ")" << std::endl;
-  SUCCEED();
 }
 
 }  // namespace

@@ -49,7 +49,6 @@
 #include "surface_trees.h"
 
 #include <openvdb/openvdb.h>
-#include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/MeshToVolume.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -330,17 +329,6 @@ bool addressable(const openvdb::Vec3d& ijk) {
 }
 }  // namespace
 
-double PrintedPart::sampled_distance(const Eigen::Vector3d& p) const {
-  const Impl& m = *impl_;
-  const openvdb::Vec3d ijk = m.transform->worldToIndex(openvdb::Vec3d(p.x(), p.y(), p.z()));
-  if (!addressable(ijk)) return m.options.band;
-  openvdb::tree::ValueAccessor<const FloatTree, false> acc(m.dist->tree());
-  float value = m.background;
-  const bool any_active = openvdb::tools::BoxSampler::sample(acc, ijk, value);
-  if (!any_active) return m.options.band;
-  return std::min(double(value), m.options.band);
-}
-
 Thickness PrintedPart::exact_distance(const Eigen::Vector3d& p) const { return impl_->exact(p); }
 
 // The side is that of the triangle facing p most directly among those at the same distance
@@ -448,9 +436,5 @@ Hit PrintedPart::Impl::descend(const Vec3& p, Hit current, Walked& walked) const
 }
 
 std::size_t PrintedPart::triangle_count() const { return impl_->triangles.size(); }
-
-std::size_t PrintedPart::active_voxels() const {
-  return std::size_t(impl_->dist->tree().activeVoxelCount());
-}
 
 }  // namespace isolayer::part

@@ -47,8 +47,6 @@ class PrintedPart {
   // @throw std::length_error when the part outgrows the 32-bit triangle indices
   void add_surface(const TriangleMesh& surface, const Points3& growth_normals);
 
-  // Trilinear sample of the grid (unsigned; about half a voxel off near the surface).
-  double sampled_distance(const Eigen::Vector3d& p) const;
   // The exact distance to the nearest printed triangle, found through the closest-triangle
   // indices stored in the voxel containing p and its neighbours, or, outside the band, by
   // the per-surface AABB trees; signed by the side of that triangle (negative below it).
@@ -56,7 +54,6 @@ class PrintedPart {
   Thickness exact_distance(const Eigen::Vector3d& p) const;
 
   std::size_t triangle_count() const;
-  std::size_t active_voxels() const;
 
  private:
   struct Impl;

@@ -98,6 +98,26 @@ TriangleMesh tube(double r_in, double r_out, double h, int segments, int rings) 
   return revolve(p, segments);
 }
 
+TriangleMesh height_field(double x0, double x1, double y0, double y1, int nx, int ny,
+                          const std::function<double(double, double)>& f) {
+  TriangleMesh m;
+  m.V.resize((nx + 1) * (ny + 1), 3);
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      const double x = x0 + (x1 - x0) * i / nx, y = y0 + (y1 - y0) * j / ny;
+      m.V.row(j * (nx + 1) + i) << x, y, f(x, y);
+    }
+  m.F.resize(2 * nx * ny, 3);
+  int k = 0;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int v00 = j * (nx + 1) + i, v10 = v00 + 1, v01 = v00 + nx + 1, v11 = v01 + 1;
+      m.F.row(k++) << v00, v10, v11;
+      m.F.row(k++) << v00, v11, v01;
+    }
+  return m;
+}
+
 TriangleMesh disk(double r, int rings) {
   std::vector<Eigen::Vector3d> v{Eigen::Vector3d::Zero()};
   std::vector<std::array<int, 3>> f;

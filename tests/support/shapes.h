@@ -1,5 +1,6 @@
 #pragma once
 // Synthetic solids with known answers, for tests.
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,6 +30,11 @@ TriangleMesh box(double x0, double y0, double z0, double x1, double y1, double z
 // An open disk of radius r in the plane z = 0 (counter-clockwise seen from +z), made of
 // `rings` concentric rings of 6i vertices each: nearly equilateral triangles of edge r/rings.
 TriangleMesh disk(double r, int rings);
+
+// The graph z = f(x, y) over [x0, x1] x [y0, y1] as nx x ny cells of two triangles each
+// (counter-clockwise seen from +z).
+TriangleMesh height_field(double x0, double x1, double y0, double y1, int nx, int ny,
+                          const std::function<double(double, double)>& f);
 
 // Meshes concatenated (several bodies in one mesh).
 TriangleMesh combined(const TriangleMesh& a, const TriangleMesh& b);
