@@ -53,22 +53,6 @@ std::vector<PatchGroup> group_passes(const path::Toolpath& tp, std::size_t patch
   return groups;
 }
 
-// Growth normals of a layer patch: its faces' normals, turned as a whole to the side its
-// nozzle axes point to (the axis runs from the supporting point q' below to q, Fig. 14).
-Points3 growth_normals(const TriangleMesh& mesh, const PatchGroup& g) {
-  Vec3 up = Vec3::Zero();
-  for (const auto* p : g.passes)
-    for (const auto& s : p->strokes)
-      for (const auto& a : s.axes) up += a;
-  if (up.norm() < 1e-12) up = Vec3::UnitZ();
-  Points3 n = face_normals(mesh);
-  const Eigen::VectorXd area = face_areas(mesh);
-  double agree = 0;
-  for (Eigen::Index f = 0; f < n.rows(); ++f) agree += area(f) * n.row(f).dot(up);
-  if (agree < 0) n = -n;
-  return n;
-}
-
 // What a sub-layer pass j < n of a patch prints (Fig. 18), as a surface: along every stroke a
 // ribbon a bead wide, across the stroke and perpendicular to the nozzle axis, through the tips
 // (the top of the strands). The patch itself is the top of the last pass, and of the layer.
@@ -264,7 +248,9 @@ class Planner {
     const TriangleMesh& mesh = meshes_[static_cast<std::size_t>(g.patch)];
     const TriangleMesh surface = pass.pass < pass.pass_count ? strand_surface(pass, o_.bead_width) : mesh;
     if (surface.F.rows() == 0) return;
-    grid_.add_surface(surface, growth_normals(surface, g));
+    // Any unit normals will do: distance() asks the unsigned distance, and the printed part's
+    // sign is the only thing its normals decide (the distance and closest point are not).
+    grid_.add_surface(surface, face_normals(surface));
     top_ = std::max(top_, surface.V.col(2).maxCoeff());
     for (Eigen::Index v = 0; v < surface.V.rows(); ++v) printed_box_.extend(Vec3(surface.V.row(v)));
   }
