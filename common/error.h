@@ -1,5 +1,5 @@
 #pragma once
-// Errors that decide a stage's exit status (DESIGN.md, "Command line"):
+// Errors that decide a stage's exit status (docs/DESIGN.md, "Command line"):
 // InputError -> exit 2 with its one-line message; anything else -> internal failure.
 #include <stdexcept>
 #include <string>
@@ -23,7 +23,7 @@ class PlanRejected : public std::runtime_error {
 // The operating system refused to write (or read) a file: the disk is full, a quota or a
 // file-size limit is reached, an I/O error. Not bad input and not a bug: the message is one
 // line naming the file and the system's reason ("No space left on device"); the exit status
-// is that of an internal failure (DESIGN.md allows no other), the message says which.
+// is that of an internal failure (docs/DESIGN.md allows no other), the message says which.
 class IoError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

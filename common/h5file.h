@@ -1,5 +1,5 @@
 #pragma once
-// The artefact layer: every stage reads and writes its HDF5 files through this (DESIGN.md,
+// The artefact layer: every stage reads and writes its HDF5 files through this (docs/DESIGN.md,
 // "Artefacts"). HDF5's C API underneath; on top, a small typed interface:
 //  - datasets of float64 or int64 with a shape, each with a `description`, a `unit` and a
 //    `checksum` attribute (XXH3 of its bytes, verified on every read);

@@ -1,5 +1,5 @@
 #pragma once
-// The [process] section's defaults: the paper's figures (Section 4; DESIGN.md: nozzle 1 mm,
+// The [process] section's defaults: the paper's figures (Section 4; docs/DESIGN.md: nozzle 1 mm,
 // s_d = 1 mm, τ0 = Δδ0 = 0.5 mm, τ_l = 0.3 mm, τ_u = s_d, 1.75 mm filament, HT 1.5).
 // process_param_specs() builds the [process] table from these, and an options struct whose
 // default derives from [process] (a key left "none": 2 process.tau_min_mm, ...) writes the

@@ -1,5 +1,5 @@
 #pragma once
-// The [process] section: nozzle and layer figures every stage shares (DESIGN.md: nozzle 1 mm,
+// The [process] section: nozzle and layer figures every stage shares (docs/DESIGN.md: nozzle 1 mm,
 // step-over s_d = 1 mm, τ0 = Δδ0 = 0.5 mm, τ_u = s_d, HT threshold 1.5).
 #include <vector>
 

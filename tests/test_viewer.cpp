@@ -22,7 +22,7 @@ constexpr int kLayers = 6, kPointsPerCircle = 48;
 
 double layer_thickness(int k) { return 0.3 + 0.1 * k; }
 
-// Concentric circles, one per layer, in the DESIGN.md G*-code contract: E accumulated by
+// Concentric circles, one per layer, in the docs/DESIGN.md G*-code contract: E accumulated by
 // Eq. 12 at a thickness known per layer, the nozzle tilted a little more each layer.
 std::string circles_gcode(const std::string& extra_comment = "") {
   std::string g = "; isolayer G*-code 1\n; units: mm; rotation vector in radians; E absolute filament length in mm\nM82\n";

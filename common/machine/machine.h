@@ -1,5 +1,5 @@
 #pragma once
-// The machine (DESIGN.md, "Machines (contract)"): the [machine] section of the pipeline file,
+// The machine (docs/DESIGN.md, "Machines (contract)"): the [machine] section of the pipeline file,
 // a built-in description chosen by machine.preset and adjusted key by key. It holds the one
 // home of the kinematics (the tilting-rotary table post writes the machine file for: axis
 // letters, limits, pivot points, directions) and of the solids that can collide: the printhead
@@ -8,7 +8,7 @@
 // the verifier counts the head's collisions; all three read this section.
 //
 // Presets: bc-table (the default: the table tilts about Y and turns about Z) and ac-table
-// (tilts about X). The robot names of DESIGN.md (ur5-part, ur5e-tool, ur10e-tool,
+// (tilts about X). The robot names of docs/DESIGN.md (ur5-part, ur5e-tool, ur10e-tool,
 // kuka-kr6-tool, abb-irb1200-tool) are refused with exit status 2 until issue 19 gives them
 // kinematics: never a silent substitute.
 #include <Eigen/Core>

@@ -36,7 +36,7 @@ Eigen::Vector3d approach_point(const TriangleMesh& mesh, int order) {
   return c + radius * Eigen::Vector3d(std::cos(angle), std::sin(angle), 0);
 }
 
-// The path report's clearance figures and the report's `collision` key (DESIGN.md: checked,
+// The path report's clearance figures and the report's `collision` key (docs/DESIGN.md: checked,
 // repaired, unresolved), the unresolved points named (at most 100, in print order).
 // Returns the line naming the first unresolved point (empty: none).
 std::string clearance_report(const std::vector<path::PatchStatistics>& st, bool enabled, bool accepted, nlohmann::json& j) {

@@ -1,5 +1,5 @@
 #pragma once
-// The G*-code of Section 3 (Fig. 19), as DESIGN.md's contract makes it precise: every move
+// The G*-code of Section 3 (Fig. 19), as docs/DESIGN.md's contract makes it precise: every move
 // with the nozzle tip, the rotation vector taking +Z onto the nozzle axis and the accumulated
 // filament E (Eq. 12); a `;LAYER:` line opening every layer patch and sub-layer pass (Fig. 18).
 // Written with fixed decimals so that the text is byte-deterministic, and read back by

@@ -18,7 +18,7 @@ inline constexpr const char* kViewerFile = "print.html";  // the self-contained 
 // The machine file's name: print.<kinematics>.gcode.
 std::string machine_file_name(const std::string& kinematics);
 
-// The report's `collision` key (DESIGN.md) gains the travels no clear route was found for:
+// The report's `collision` key (docs/DESIGN.md) gains the travels no clear route was found for:
 // `unresolved` becomes the path's unresolved points plus these travels, `accepted` whether
 // machine.accept_collisions keeps a plan that has any.
 struct CollisionTotals {

@@ -1,5 +1,5 @@
 #pragma once
-// report.json (DESIGN.md, "report.json"): every stage writes the figures it knows as a JSON
+// report.json (docs/DESIGN.md, "report.json"): every stage writes the figures it knows as a JSON
 // fragment in its artefact's `report` attribute; the runner merges the fragments of all
 // stages, adds the parameters in force and the timings. Adding a stage adds its keys
 // without a change here.

@@ -33,7 +33,7 @@ int run_pipeline(const RunOptions& options);
 
 // The exit status of a command's `body`: its own, or 2 with its one line on stderr for an
 // InputError (none for an empty message: the stage has said it), 1 with the system's reason for
-// an IoError (a full disk), 1 with "internal error" for anything else (DESIGN.md, "Command line").
+// an IoError (a full disk), 1 with "internal error" for anything else (docs/DESIGN.md, "Command line").
 // `on_bad_input` runs after an InputError's line (the runner removes a run folder it made).
 int exit_status_of(const std::function<int()>& body, const std::function<void()>& on_bad_input = {});
 

@@ -10,7 +10,7 @@
 
 namespace isolayer::verify {
 
-// The report fragment: {"verify": {...}} (DESIGN.md's report.json contract).
+// The report fragment: {"verify": {...}} (docs/DESIGN.md's report.json contract).
 nlohmann::json report(const VerifyResult& result, bool accepted, const std::string& gcode_file);
 
 void write_verify(const std::filesystem::path& output, const VerifyResult& result, const nlohmann::json& report,
