@@ -183,8 +183,12 @@ TEST(Clearance, UprightAxesBesideTheColumnAreClearAndUnchanged) {
   EXPECT_GT(with.st.clearance.checked, 100u);
   EXPECT_EQ(with.st.clearance.changed, 0u);
   EXPECT_TRUE(with.st.clearance.unresolved.empty());
-  for (std::size_t s = 0; s < with.passes[0].strokes.size(); ++s)
+  for (std::size_t s = 0; s < with.passes[0].strokes.size(); ++s) {
     EXPECT_EQ(with.passes[0].strokes[s].axes, without.passes[0].strokes[s].axes);
+    // Checked and kept: every point's change is recorded as 0 (not left empty, "not checked").
+    EXPECT_EQ(with.passes[0].strokes[s].clearance_change, std::vector<double>(with.passes[0].strokes[s].size(), 0.0));
+    EXPECT_TRUE(without.passes[0].strokes[s].clearance_change.empty());
+  }
 }
 
 // The same layer printed with axes leaning 30° towards the column (q' -> q leans): the points
@@ -207,6 +211,22 @@ TEST(Clearance, LeaningAxesBesideTheColumnAreTurnedClear) {
   EXPECT_GT(with.st.clearance.max_change, 15 * kDeg);
   EXPECT_LE(with.st.clearance.max_change, 30 * kDeg + 48.2 * kDeg);
   const path::AxisCone cone;
+  // Each point records the angle its axis was turned by, against the plan without clearance
+  // (the same axes before it): the viewer marks the points where it is not 0.
+  std::size_t recorded = 0;
+  ASSERT_EQ(with.passes[0].strokes.size(), without.passes[0].strokes.size());
+  for (std::size_t k = 0; k < with.passes[0].strokes.size(); ++k) {
+    const auto &s = with.passes[0].strokes[k], &before = without.passes[0].strokes[k];
+    ASSERT_EQ(s.clearance_change.size(), s.size());
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      EXPECT_NEAR(s.clearance_change[i], path::angle_between(s.axes[i], before.axes[i]), 1e-12);
+      recorded += s.clearance_change[i] > 0;
+      if (c.check(s.positions[i], before.axes[i]) != path::HeadHit::none) {
+        EXPECT_GT(s.clearance_change[i], 0) << i;
+      }
+    }
+  }
+  EXPECT_EQ(recorded, with.st.clearance.changed);
   for (const auto& s : with.passes[0].strokes)
     for (std::size_t i = 0; i < s.size(); ++i) {
       EXPECT_EQ(c.check(s.positions[i], s.axes[i]), path::HeadHit::none) << s.positions[i].transpose();

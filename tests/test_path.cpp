@@ -224,6 +224,14 @@ TEST(Path, ArtefactRoundTrip) {
   const Layer l = disk_layer(5, 10, 1.0, [](const Vec3& p) { return Vec3(p.x(), p.y() + 0.1, 0.2); });
   path::Toolpath tp;
   for (auto& p : path::plan_patch(view(l, 3), Vec3(100, 0, 1), path::PathOptions{})) tp.passes.push_back(p);
+  // The head clearance's records on the first stroke; a copy of it after it stays unchecked (empty).
+  ASSERT_FALSE(tp.passes[0].strokes.empty());
+  tp.passes[0].strokes.push_back(tp.passes[0].strokes[0]);
+  path::Stroke& checked = tp.passes[0].strokes[0];
+  for (std::size_t i = 0; i < checked.size(); ++i) {
+    checked.clear_branches.push_back(static_cast<std::uint8_t>(i % 4));
+    checked.clearance_change.push_back(i % 3 == 0 ? 0.0 : 0.01 * double(i % 300));  // up to 2.99 rad
+  }
   const auto dir = test::temp_dir("path_roundtrip");
   path::write_path(dir / "path.h5", tp, "{\"path\":{}}", h5::Provenance{});
   const path::Toolpath back = path::read_toolpath(dir / "path.h5");
@@ -239,6 +247,8 @@ TEST(Path, ArtefactRoundTrip) {
       EXPECT_EQ(a.strokes[s].thickness, b.strokes[s].thickness);
       EXPECT_EQ(a.strokes[s].extrusion, b.strokes[s].extrusion);
       EXPECT_EQ(a.strokes[s].linked, b.strokes[s].linked);
+      EXPECT_EQ(a.strokes[s].clear_branches, b.strokes[s].clear_branches);
+      EXPECT_EQ(a.strokes[s].clearance_change, b.strokes[s].clearance_change);
     }
   }
 }

@@ -131,8 +131,10 @@ void clear_stroke_axes(Stroke& s, const std::vector<Vec3>& support, int half_win
     }
     if (!moved) break;
   }
+  s.clearance_change.assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    const double change = angle_between(s.axes[i], paper[i]);
+    const double change = angle_between(s.axes[i], paper[i]);  // exactly 0 for the axis given (its cross product is 0)
+    s.clearance_change[i] = change;
     if (change > 0) ++fig.changed;
     fig.max_change = std::max(fig.max_change, change);
   }

@@ -54,7 +54,8 @@ struct ClearanceFigures {
 // @param half_window the smoothing of Fig. 15 (points either side)
 // @param pass, stroke_index where the stroke is, for the unresolved records
 // @note the tips (stroke.positions) are not moved; an unresolved point keeps the paper's axis.
-//       Sets stroke.clear_branches for the final axes (HeadClearance::branches).
+//       Sets stroke.clear_branches for the final axes (HeadClearance::branches) and
+//       stroke.clearance_change (rad) per point.
 void clear_stroke_axes(Stroke& stroke, const std::vector<Eigen::Vector3d>& support, int half_window,
                        const std::vector<Eigen::Vector3d>& pattern, const AxisCone& cone, const HeadClearance& clearance,
                        const Pass& pass, std::size_t stroke_index, ClearanceFigures& figures);

@@ -1,5 +1,7 @@
 #include "path_io.h"
 
+#include <numbers>
+
 #include "error.h"
 #include "xdmf.h"
 
@@ -17,7 +19,7 @@ void write_path(const std::filesystem::path& file, const Toolpath& tp, const std
                 const h5::Provenance& prov) {
   std::vector<std::int64_t> order, patch, pass, pass_count, stroke_offsets{0}, point_offsets{0}, linked, segments,
       point_pass, clear_branches;
-  std::vector<double> delta, bead_width, positions, axes, thickness, extrusion;
+  std::vector<double> delta, bead_width, positions, axes, thickness, extrusion, clearance_change;
   for (std::size_t k = 0; k < tp.passes.size(); ++k) {
     const Pass& p = tp.passes[k];
     order.push_back(p.order);
@@ -36,6 +38,7 @@ void write_path(const std::filesystem::path& file, const Toolpath& tp, const std
         extrusion.push_back(s.extrusion[i]);
         linked.push_back(s.linked[i]);
         clear_branches.push_back(s.clear_branches.empty() ? -1 : s.clear_branches[i]);
+        clearance_change.push_back(s.clearance_change.empty() ? -1.0 : s.clearance_change[i]);
         point_pass.push_back(static_cast<std::int64_t>(k));
       }
       point_offsets.push_back(static_cast<std::int64_t>(thickness.size()));
@@ -59,12 +62,15 @@ void write_path(const std::filesystem::path& file, const Toolpath& tp, const std
   w.write("points/linked", linked, "1 where the segment ending at the point is a printed ring-to-ring transition");
   w.write("points/clear_branches", clear_branches,
           "table solutions whose head is clear at the point: bit 0 positive tilt, bit 1 negative (3: the swept head); -1 not checked");
+  w.write("points/clearance_change", clearance_change,
+          "angle by which the head clearance turned the point's axis from the paper's (smoothed, steered); 0 kept; -1 not checked", "rad");
   w.write("view/point_pass", point_pass, "index of each point's pass (for viewers)");
   w.write("view/segments", std::span<const std::int64_t>(segments), {segments.size() / 2, 2},
           "print segments as point index pairs (for viewers)");
   xdmf::write_sidecar(file, {{"strokes", "Polyline", "view/segments", segments.size() / 2, 2, "points/position", n, 3,
                               {{"thickness", "points/thickness", false, 1, n},
                                {"axis", "points/axis", false, 3, n},
+                               {"clearance_change", "points/clearance_change", false, 1, n},
                                {"pass", "view/point_pass", false, 1, n, true}}}});
   w.attribute("", "report", report);
   w.commit(prov);
@@ -86,12 +92,14 @@ Toolpath read_toolpath(const std::filesystem::path& file) {
   const auto extrusion = r.read_doubles("points/extrusion").data;
   const auto linked = r.read_ints("points/linked").data;
   const auto clear_branches = r.read_ints("points/clear_branches").data;
+  const auto clearance_change = r.read_doubles("points/clearance_change").data;
   const std::uint64_t points = thickness.size();
   for (const auto& [name, rows] : {std::pair{"points/position", std::uint64_t(positions.rows())},
                                    {"points/axis", std::uint64_t(axes.rows())},
                                    {"points/extrusion", std::uint64_t(extrusion.size())},
                                    {"points/linked", std::uint64_t(linked.size())},
-                                   {"points/clear_branches", std::uint64_t(clear_branches.size())}})
+                                   {"points/clear_branches", std::uint64_t(clear_branches.size())},
+                                   {"points/clearance_change", std::uint64_t(clearance_change.size())}})
     r.check_rows(name, rows, points, "points/thickness");
   // Two levels of CSR: passes -> strokes -> points.
   const auto point_offsets = r.read_offsets("strokes/point_offsets", points);
@@ -117,9 +125,15 @@ Toolpath read_toolpath(const std::filesystem::path& file) {
         if (c < -1 || c > 3)
           throw InputError(file.string() + ": points/clear_branches holds " + std::to_string(c) + " (-1 to 3)");
         if (c >= 0) st.clear_branches.push_back(static_cast<std::uint8_t>(c));
+        const double change = clearance_change[std::size_t(i)];
+        if (!(change == -1 || (change >= 0 && change <= std::numbers::pi)))
+          throw InputError(file.string() + ": points/clearance_change holds " + std::to_string(change) + " (-1, or 0 to pi rad)");
+        if (change >= 0) st.clearance_change.push_back(change);
       }
-      if (!st.clear_branches.empty() && st.clear_branches.size() != st.size())
-        throw InputError(file.string() + ": points/clear_branches is -1 for part of a stroke only");
+      for (const auto& [name, size] : {std::pair{"points/clear_branches", st.clear_branches.size()},
+                                       {"points/clearance_change", st.clearance_change.size()}})
+        if (size != 0 && size != st.size())
+          throw InputError(file.string() + ": " + name + " is -1 for part of a stroke only");
       p.strokes.push_back(std::move(st));
     }
     tp.passes.push_back(std::move(p));

@@ -20,6 +20,10 @@ struct Stroke {
   // 3 where the swept head is clear. Post starts each stroke on a solution clear along it. Empty:
   // not checked (path.head_clearance = false).
   std::vector<std::uint8_t> clear_branches;
+  // Per point, rad: the angle by which the head clearance turned the axis away from the one it
+  // was given (the paper's, smoothed and steered; clear_axes.h); 0 where it kept it. Empty: not
+  // checked (path.head_clearance = false). The viewer marks the points where it is not 0.
+  std::vector<double> clearance_change;
   std::size_t size() const { return positions.size(); }
 };
 
