@@ -62,6 +62,6 @@ target_link_libraries(isolayer_test_external PUBLIC isolayer_test_support PRIVAT
 isolayer_test(test_inspect SOURCES test_inspect.cpp LIBS isolayer_test_external nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES})
 target_include_directories(test_inspect PRIVATE ${HDF5_INCLUDE_DIRS})
 isolayer_test(test_viewer SOURCES test_viewer.cpp LIBS isolayer_test_external isolayer_viewer nlohmann_json::nlohmann_json)
-isolayer_test(test_verify SOURCES test_verify.cpp test_bead_support.cpp LIBS isolayer_verify)
+isolayer_test(test_verify SOURCES test_verify.cpp test_bead_support.cpp LIBS isolayer_verify_io)
 isolayer_test(test_ring_distance SOURCES test_ring_distance.cpp LIBS isolayer_path)
 isolayer_test(test_orientation SOURCES test_orientation.cpp LIBS isolayer_path isolayer_post)

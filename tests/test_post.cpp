@@ -828,6 +828,67 @@ TEST(MachineCode, ReplayOfAWholeDomeReproducesTheGStarCode) {
 
 // ---- the stage's files and the runner's side-file check ----
 
+// The viewer's marks of the points whose axis the head clearance turned: each names the line
+// of the G*-code move that ends at the point (a print move; for a stroke's first point the
+// travel's last move onto it), with the angle; strokes not checked give none.
+TEST(PostFiles, TheViewerMarksThePointsWhoseAxisTheClearanceTurned) {
+  path::Toolpath tp;
+  tp.passes = {disk_pass(3, 0.5, 3 * kDeg)};
+  ASSERT_EQ(tp.passes[0].strokes.size(), 3u);
+  struct Expected {
+    Vec3 at;
+    double angle;
+    bool first;
+  };
+  std::vector<Expected> expected;
+  for (int k = 0; k < 2; ++k) {  // the third ring: not checked
+    path::Stroke& s = tp.passes[0].strokes[std::size_t(k)];
+    s.clearance_change.assign(s.size(), 0.0);
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if ((k == 0 && i % 3 == 1) || i == 0) {  // ring 1: every third point from the second; both rings' first
+        s.clearance_change[i] = 0.001 * double(i + 1) + 0.1 * k;
+        expected.push_back({s.positions[i], s.clearance_change[i], i == 0});
+      }
+  }
+  PostOptions o;
+  const PrinterFiles files = make_printer_files(tp, {rectangle(-4, 4, -4, 4, 0.5)}, o, {"test"}, "volume");
+  const ViewerPlan& plan = files.viewer_plan;
+  EXPECT_EQ(plan.layers_method, "volume");
+  EXPECT_TRUE(plan.clearance_checked);
+  ASSERT_EQ(plan.clearance.size(), expected.size());
+  EXPECT_EQ(files.viewer, viewer_html(files.gstar, plan));
+  const std::vector<Move> written = parse_gstar(files.gstar, "print.gcode");
+  std::map<std::size_t, std::size_t> by_line;
+  for (std::size_t i = 0; i < written.size(); ++i) by_line[written[i].line] = i;
+  std::size_t firsts = 0;
+  for (const ClearanceMark& m : plan.clearance) {
+    ASSERT_EQ(by_line.count(m.line), 1u) << "line " << m.line << " holds no move";
+    const std::size_t w = by_line[m.line];
+    // The expected point this mark is (positions are distinct across the rings).
+    const auto e = std::find_if(expected.begin(), expected.end(),
+                                [&](const Expected& x) { return (x.at - written[w].tip).norm() < 1e-4; });
+    ASSERT_NE(e, expected.end()) << "line " << m.line << " ends at no marked point: " << written[w].tip.transpose();
+    EXPECT_DOUBLE_EQ(m.angle, e->angle);
+    if (e->first) {
+      ++firsts;
+      EXPECT_NE(written[w].kind, Move::Kind::Print) << "a stroke's first point is reached by its travel";
+      ASSERT_LT(w + 1, written.size());
+      EXPECT_EQ(written[w + 1].kind, Move::Kind::Print) << "the stroke's first print move follows";
+    } else {
+      EXPECT_EQ(written[w].kind, Move::Kind::Print);
+    }
+  }
+  EXPECT_EQ(firsts, 2u);
+  for (std::size_t i = 1; i < plan.clearance.size(); ++i) EXPECT_LT(plan.clearance[i - 1].line, plan.clearance[i].line);
+
+  // Without the clearance checked: nothing to mark, and the page says so.
+  path::Toolpath unchecked;
+  unchecked.passes = {disk_pass(3, 0.5, 3 * kDeg)};
+  const ViewerPlan none = make_printer_files(unchecked, {rectangle(-4, 4, -4, 4, 0.5)}, o, {"test"}, "surface").viewer_plan;
+  EXPECT_FALSE(none.clearance_checked);
+  EXPECT_TRUE(none.clearance.empty());
+}
+
 TEST(PostFiles, SideFilesThatChangeMakeTheArtefactStale) {
   path::Toolpath tp;
   path::Pass p = disk_pass(3, 0.5, 3 * kDeg);
@@ -835,7 +896,7 @@ TEST(PostFiles, SideFilesThatChangeMakeTheArtefactStale) {
   PostOptions o;
   o.kinematics = "bc";
   o.machine = MachineCodeOptions{};
-  const PrinterFiles files = make_printer_files(tp, {rectangle(-4, 4, -4, 4, 0.5)}, o, {"test"});
+  const PrinterFiles files = make_printer_files(tp, {rectangle(-4, 4, -4, 4, 0.5)}, o, {"test"}, "surface");
   ASSERT_TRUE(files.replay);
   const auto dir = test::temp_dir("post_side_files");
   h5::Provenance prov;

@@ -8,12 +8,16 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <nlohmann/json.hpp>
 #include <random>
+#include <set>
 
 #include "gstar_code.h"
+#include "hash.h"
 #include "shapes.h"
 #include "solid_columns.h"
 #include "verify.h"
+#include "verify_io.h"
 #include "voxel_grid.h"
 
 using namespace isolayer;
@@ -183,17 +187,63 @@ TEST(Verify, BeadOutsideThePartIsCounted) {
   EXPECT_NE(r.failures.front().find("outside"), std::string::npos) << r.failures.front();
 }
 
-TEST(Verify, TiltedConeUnderThePlateIsACollision) {
-  const TriangleMesh part = test::cylinder(10, 10, 256, 4);
+namespace {
+// One layer of a cylinder, then the first layer again with the axis 75° from vertical: the 30°
+// cone dips under z = 0.
+PlanBuilder tilted_under_the_plate() {
   PlanBuilder plan = revolution_plan([](double) { return 10.0; }, 0.5);
-  // The first layer again with the axis 75° from vertical: the 30° cone dips under z = 0.
   const Eigen::Vector3d tilted(std::sin(75 * kPi / 180), 0, std::cos(75 * kPi / 180));
   plan.layer(0.5);
   plan.travel({0, -3, kLayer}, tilted);
   plan.print({0, 3, kLayer}, 0.01, tilted);
+  return plan;
+}
+}  // namespace
+
+TEST(Verify, TiltedConeUnderThePlateIsACollision) {
+  const TriangleMesh part = test::cylinder(10, 10, 256, 4);
+  const PlanBuilder plan = tilted_under_the_plate();
   const VerifyResult r = verify_plan(plan.moves, part, options());
   EXPECT_GT(r.plate_collisions, 0u);
   EXPECT_FALSE(r.passed());
+}
+
+// The viewer's script (print.verify.js) of a plan with a known collision, the tilted cone
+// under the plate: it names the G*-code text by its hash and carries every colliding move with
+// its line (the tilted print move's), the plate as what it hits and the place, on the plate.
+TEST(Verify, TheViewersScriptCarriesTheCollisionsOfTheGcodeItJudged) {
+  const TriangleMesh part = test::cylinder(10, 10, 256, 4);
+  const PlanBuilder plan = tilted_under_the_plate();
+  // Through the text, as the stage reads it: lines are the file's.
+  post::GStarSetup setup;
+  setup.header = {"test"};
+  const std::string text = post::write_gstar(plan.moves, setup);
+  const std::vector<Move> moves = post::parse_gstar(text, "print.gcode");
+  std::set<std::size_t> tilted_lines;  // the travel onto the tilted stroke and its print move
+  for (const Move& m : moves)
+    if (m.axis.z() < 0.5 && m.kind != Move::Kind::Layer) tilted_lines.insert(m.line);
+  ASSERT_EQ(tilted_lines.size(), 2u);
+  const VerifyResult r = verify_plan(moves, part, options());
+  ASSERT_GT(r.plate_collisions, 0u);
+  const std::string script = viewer_script(r, text);
+  const std::string head = "window.ISOLAYER_VERIFY = ";
+  const auto from = script.find(head);
+  ASSERT_NE(from, std::string::npos);
+  const auto end = script.rfind(';');
+  const nlohmann::json v = nlohmann::json::parse(script.substr(from + head.size(), end - from - head.size()));
+  EXPECT_EQ(v["gcode_hash"], hex64(hash_text(text)));
+  EXPECT_FALSE(v["passed"].get<bool>());
+  EXPECT_EQ(v["failures"].size(), r.failures.size());
+  const auto& c = v["collisions"];
+  ASSERT_EQ(c["line"].size(), r.material_collisions + r.plate_collisions);
+  bool print_hit = false;
+  for (std::size_t i = 0; i < c["line"].size(); ++i) {
+    EXPECT_EQ(tilted_lines.count(c["line"][i].get<std::size_t>()), 1u) << "line " << c["line"][i];
+    EXPECT_EQ(c["hit_block"][i], -1) << "the plate";
+    EXPECT_LE(c["point"][i][2].get<double>(), kLayer + 1e-9);
+    print_hit |= c["print"][i] == 1;
+  }
+  EXPECT_TRUE(print_hit) << "the tilted print move collides";
 }
 
 // The collision issue's analytic case: a column printed first, then a ring beside it printed

@@ -83,10 +83,33 @@ std::map<std::string, std::string> page_figures(const std::filesystem::path& pag
   return figures;
 }
 
-std::filesystem::path page_for(const std::string& gcode) {
+std::filesystem::path page_for(const std::string& gcode, const ViewerPlan& plan = {}) {
   const auto page = test::temp_dir("viewer") / "print.html";
-  write_viewer(gcode, page);
+  write_viewer(gcode, page, plan);
   return page;
+}
+
+// The G*-code lines (1-based) of the print moves of circles_gcode(), per layer.
+std::vector<std::vector<std::size_t>> print_lines(const std::string& gcode) {
+  std::vector<std::vector<std::size_t>> lines;
+  std::size_t number = 0;
+  for (std::size_t at = 0; at < gcode.size(); ++number) {
+    const std::size_t nl = gcode.find('\n', at);
+    const std::string_view line(gcode.data() + at, (nl == std::string::npos ? gcode.size() : nl) - at);
+    if (line.starts_with(";LAYER:")) lines.emplace_back();
+    if (line.starts_with("G1 X")) lines.back().push_back(number + 1);
+    at = nl == std::string::npos ? gcode.size() : nl + 1;
+  }
+  return lines;
+}
+
+// Pixels of the collision markers' colour (#e0006e, within 20 a channel), which no viridis
+// stroke nor red axis line has, nor their blends (measured: none in a page without markers).
+std::size_t collision_pixels(const test::Image& image) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i + 2 < image.rgb.size(); i += 3)
+    n += std::abs(image.rgb[i] - 224) < 20 && image.rgb[i + 1] < 20 && std::abs(image.rgb[i + 2] - 110) < 20;
+  return n;
 }
 
 }  // namespace
@@ -161,4 +184,62 @@ TEST(ViewCommand, AMissingGcodeIsBadInput) {
   EXPECT_NE(r.err.find("none.gcode: no such file"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_TRUE(test::files_in(dir).empty());
+}
+
+// Issue 16: the page's header names the method that made the layers; issue 15: the points whose
+// axis the head clearance turned are marked (placed by their G*-code lines; a line holding no
+// move of a layer is not placed, and counted).
+TEST(ViewerPage, ShowsTheLayerMethodAndThePointsWhoseAxisTheClearanceTurned) {
+  const std::string gcode = circles_gcode();
+  const auto lines = print_lines(gcode);
+  ASSERT_EQ(lines.size(), std::size_t(kLayers));
+  ViewerPlan plan;
+  plan.layers_method = "volume";
+  plan.clearance_checked = true;
+  for (int k : {1, 3})
+    for (std::size_t i = 0; i < 5; ++i) plan.clearance.push_back({lines[std::size_t(k)][3 * i], 0.1});
+  plan.clearance.push_back({1, 0.2});  // the header: no move
+  const auto f = page_figures(page_for(gcode, plan));
+  ASSERT_EQ(f.count("ready"), 1u) << "the page's script did not finish";
+  EXPECT_EQ(f.at("layers-method"), "volume");
+  EXPECT_EQ(f.at("clearance-marks"), "10");
+  EXPECT_EQ(f.at("clearance-missing"), "1");
+  EXPECT_EQ(f.at("verify"), "none");  // no print.verify.js beside the page
+  EXPECT_EQ(f.at("collision-marks"), "0");
+  // The same G*-code without the plan: nothing recorded, nothing marked.
+  const auto bare = page_figures(page_for(gcode));
+  EXPECT_EQ(bare.at("layers-method"), "");
+  EXPECT_EQ(bare.at("clearance-marks"), "0");
+}
+
+// Issue 15: the verifier's collisions, from print.verify.js beside the page, are marked and
+// listed by layer and line, only for the G*-code the page carries; the markers show on the
+// canvas and go with their toggle.
+TEST(ViewerPage, ShowsTheVerifiersCollisionsOfItsOwnGcodeOnly) {
+  const std::string gcode = circles_gcode();
+  const auto lines = print_lines(gcode);
+  std::vector<CollisionMark> collisions;
+  // Given out of order: listed by layer, then line.
+  collisions.push_back({lines[4][10], Eigen::Vector3d(6, 0, 2.5), true, 3});
+  collisions.push_back({lines[2][0], Eigen::Vector3d(-8, 0, 1.5), true, -1});
+  collisions.push_back({lines[4][2], Eigen::Vector3d(0, 6, 2.5), false, 4});
+  const auto page = page_for(gcode);
+  test::write_text(page.parent_path() / kViewerVerifyScript, viewer_verify_script(gcode, collisions, false, {"collision"}));
+  const auto f = page_figures(page);
+  ASSERT_EQ(f.count("ready"), 1u);
+  EXPECT_EQ(f.at("verify"), "verified");
+  EXPECT_EQ(f.at("collision-marks"), "3");
+  EXPECT_EQ(f.at("collisions-missing"), "0");
+  EXPECT_EQ(f.at("collision-places"), "2:" + std::to_string(lines[2][0]) + " 4:" + std::to_string(lines[4][2]) + " 4:" +
+                                           std::to_string(lines[4][10]));
+  // On the canvas: the markers' colour is there, and gone with the toggle off.
+  EXPECT_GT(collision_pixels(screenshot(page, "panel=0")), 50u);  // three 9-pixel squares and their lines
+  EXPECT_EQ(collision_pixels(screenshot(page, "panel=0&collisions=0")), 0u);
+
+  // A script that judged another G*-code is not shown.
+  test::write_text(page.parent_path() / kViewerVerifyScript,
+                   viewer_verify_script(gcode + "; edited\n", collisions, false, {"collision"}));
+  const auto stale = page_figures(page);
+  EXPECT_EQ(stale.at("verify"), "stale");
+  EXPECT_EQ(stale.at("collision-marks"), "0");
 }

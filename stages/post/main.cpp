@@ -51,7 +51,7 @@ void run(const StageContext& ctx) {
   const post::PostOptions o = post::options_from(ctx.params, ctx.process, m);
   const path::Toolpath toolpath = path::read_toolpath(ctx.inputs.at(0));
   const slice::SliceLayers layers = slice::read_slice_layers(ctx.inputs.at(1));
-  const post::PrinterFiles files = post::make_printer_files(toolpath, layers.meshes, o, header_lines(ctx));
+  const post::PrinterFiles files = post::make_printer_files(toolpath, layers.meshes, o, header_lines(ctx), layers.method);
   log_line(std::to_string(files.gstar_lines) + " G*-code lines, " + std::to_string(files.travel.travels) + " travels (" +
            std::to_string(files.travel.lifted_higher) + " lifted higher, " + std::to_string(files.travel.over_the_top) +
            " over the top, " + std::to_string(files.travel.searched) + " searched)" +

@@ -11,6 +11,7 @@
 #include "post_params.h"
 #include "toolpath.h"
 #include "travel.h"
+#include "viewer.h"
 
 namespace isolayer::post {
 
@@ -31,13 +32,22 @@ struct PrinterFiles {
   double time_s = 0;                 // estimated from the G*-code's feeds
   std::optional<MachineCode> machine;   // print.<kinematics>.gcode
   std::optional<ReplayReport> replay;
+  ViewerPlan viewer_plan;            // what print.html shows beside the G*-code
   std::string viewer;                // print.html, the toolpath viewer of the G*-code
 };
 
-// `header` lines go at the top of both files (the parameters in force). Throws InputError for
-// a pose outside the machine's limits; std::runtime_error when the replay is asked for and
-// misses 1e-6 mm or 1e-6 rad.
+// What the viewer shows beside the G*-code `written` (parse_gstar of the text made from
+// `toolpath`): the layer method, and per point whose axis the head clearance turned
+// (Stroke::clearance_change > 0) the line of the move ending at it: its print move, or for a
+// stroke's first point the last move of the travel onto it.
+// @throw std::logic_error where `written` does not hold one print move per stroke point after the first
+ViewerPlan viewer_plan(const path::Toolpath& toolpath, const std::vector<Move>& written, const std::string& layers_method);
+
+// `header` lines go at the top of both files (the parameters in force); `layers_method` is
+// slice.h5's (for the viewer). Throws InputError for a pose outside the machine's limits;
+// std::runtime_error when the replay is asked for and misses 1e-6 mm or 1e-6 rad.
 PrinterFiles make_printer_files(const path::Toolpath& toolpath, const std::vector<TriangleMesh>& patch_meshes,
-                                const PostOptions& options, const std::vector<std::string>& header);
+                                const PostOptions& options, const std::vector<std::string>& header,
+                                const std::string& layers_method);
 
 }  // namespace isolayer::post

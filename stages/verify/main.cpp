@@ -23,7 +23,8 @@ void run(const StageContext& ctx) {
   const machine::Machine m = machine::machine_from(ctx.also.at(machine::kMachineSection));
   const verify::VerifyOptions o = verify::options_from(ctx.params, ctx.process, m);
   const std::filesystem::path gcode = ctx.inputs.at(0).parent_path() / post::kGStarFile;
-  const std::vector<post::Move> moves = post::parse_gstar(read_text_file(gcode), gcode.string());
+  const std::string gcode_text = read_text_file(gcode);
+  const std::vector<post::Move> moves = post::parse_gstar(gcode_text, gcode.string());
   const field::FieldResult field = field::read_field(ctx.inputs.at(1));
   // What the machine runs: its file's joints, which orient the head (verify.h).
   std::optional<verify::MachineRun> run;
@@ -40,7 +41,7 @@ void run(const StageContext& ctx) {
   }
   const verify::VerifyResult r = verify::verify_plan(moves, field.mesh, o, run ? &*run : nullptr);
   const bool accept = ctx.params.boolean("accept");
-  verify::write_verify(ctx.output, r, verify::report(r, accept, post::kGStarFile), ctx.provenance());
+  verify::write_verify(ctx.output, r, verify::report(r, accept, post::kGStarFile), gcode_text, ctx.provenance());
   if (r.passed()) {
     log_line("the plan passes verification");
     return;

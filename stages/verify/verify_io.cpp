@@ -1,5 +1,9 @@
 #include "verify_io.h"
 
+#include "hash.h"
+#include "text_file.h"
+#include "viewer.h"
+
 namespace isolayer::verify {
 namespace {
 
@@ -44,8 +48,19 @@ nlohmann::json report(const VerifyResult& r, bool accepted, const std::string& g
             {"accepted", accepted && !r.passed()}}}};
 }
 
+std::string viewer_script(const VerifyResult& r, std::string_view gcode_text) {
+  std::vector<CollisionMark> marks;
+  for (std::size_t i = 0; i < r.collisions.at.size(); ++i)
+    marks.push_back({r.collision_lines.at(i), r.collisions.at[i], r.collision_print.at(i) != 0, r.collision_hit_block.at(i)});
+  return viewer_verify_script(gcode_text, marks, r.passed(), r.failures);
+}
+
 void write_verify(const std::filesystem::path& output, const VerifyResult& r, const nlohmann::json& report,
-                  const h5::Provenance& provenance) {
+                  std::string_view gcode_text, const h5::Provenance& provenance) {
+  // The viewer's script first: verify.h5, written last, names it with its hash.
+  const std::string script = viewer_script(r, gcode_text);
+  write_text_atomically(output.parent_path() / kViewerVerifyScript, script);
+  const nlohmann::json side = {{kViewerVerifyScript, hex64(hash_text(script))}};
   h5::Writer w(output, "verify");
   std::vector<std::int64_t> order, patch, pass, count, line, samples, outside, collisions;
   std::vector<double> delta, volume, unsupported;
@@ -87,6 +102,7 @@ void write_verify(const std::filesystem::path& output, const VerifyResult& r, co
   w.write_matrix("uncovered/centre", centre, "centroid of each of the largest regions of the interior no bead reaches", "mm");
   w.write("uncovered/volume", uvolume, "volume of each such region", "mm^3");
   w.attribute("", "report", report.dump());
+  w.attribute("", h5::kAttrSideFiles, side.dump());
   w.commit(provenance);
 }
 

@@ -47,7 +47,9 @@ export function thicknessFromFeed(dE, ds, filamentDiameter, stepOver) {
   return (dE * Math.PI * r * r) / (stepOver * ds);
 }
 
-export function parseGstar(text) {
+// `wanted`: G*-code line numbers (1-based) whose move the caller needs (the marks beside the
+// G*-code name moves by line): each gets {from, to, layer, block} in the result's `at`.
+export function parseGstar(text, wanted = new Set()) {
   const lines = text.split(/\r?\n/);
   const params = headerParameters(lines);
   const canThickness = params.filament_diameter_mm > 0 && params.step_over_mm > 0;
@@ -58,8 +60,16 @@ export function parseGstar(text) {
   let current = -1;  // ordinal of the layer open now (-1 before the first marker)
   let width = params.step_over_mm;  // the bead width of the open block: s_d, or its ;WIDTH: line (thin walls)
   const prints = [], travels = [];
+  const blocks = [];  // every ;LAYER: line in order: {k, patch, pass, passes, line, layer (ordinal)}
+  const at = new Map();
+  let number = 0;
   for (const raw of lines) {
     const line = raw.trim();
+    ++number;
+    if (wanted.has(number)) {
+      const here = [state.X, state.Y, state.Z];
+      at.set(number, { from: here, to: here, layer: current, block: blocks.length - 1 });  // a move below replaces it
+    }
     if (line.startsWith(";")) {
       const w = /^;WIDTH:\s*([-+0-9.eE]+)/.exec(line);
       if (w) width = Number(w[1]);
@@ -72,6 +82,7 @@ export function parseGstar(text) {
         }
         current = layerOrdinal.get(marker.k);
         layers[current].markers += 1;
+        blocks.push({ k: marker.k, patch: marker.patch, pass: marker.pass, passes: marker.passes, line: number, layer: current });
       }
       continue;
     }
@@ -93,6 +104,7 @@ export function parseGstar(text) {
       state.E = relativeE ? state.E + words.E : words.E;
     }
     const to = [state.X, state.Y, state.Z];
+    if (wanted.has(number)) at.set(number, { from, to, layer: current, block: blocks.length - 1 });
     const ds = Math.hypot(to[0] - from[0], to[1] - from[1], to[2] - from[2]);
     if (words.G === 1 && dE > 0 && ds > 0) {
       prints.push({
@@ -104,5 +116,5 @@ export function parseGstar(text) {
       travels.push({ from, to, layer: current });
     }
   }
-  return { params, canThickness, layers, prints, travels, extruded: state.E };
+  return { params, canThickness, layers, blocks, prints, travels, at, extruded: state.E };
 }

@@ -1,14 +1,20 @@
 // The toolpath viewer: strokes coloured by layer or by thickness, nozzle axes as short lines,
-// a slider showing layers up to k, orbit and zoom. The G*-code text is in the page
-// (window.ISOLAYER_GCODE, put there by isolayer's write_viewer), so it needs no network.
-// Initial state from the URL's hash, e.g. viewer.html#color=thickness&layer=12&axes=0&travel=1&panel=0.
+// a slider showing layers up to k, orbit and zoom; the layer method in the header, the points
+// whose axis the head clearance turned and the verifier's remaining head collisions as markers
+// (marks.js), each togglable, the collisions listed by block and G*-code line. The G*-code
+// text is in the page (window.ISOLAYER_GCODE, put there by isolayer's write_viewer), so it
+// needs no network. Initial state from the URL's hash, e.g.
+// viewer.html#color=thickness&layer=12&axes=0&travel=1&clearance=0&collisions=0&panel=0.
 import * as THREE from "three";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
 
 import { colourAt, gradientCss } from "./colours.js";
 import { parseGstar } from "./gcode.js";
+import { clearanceMarks, collisionText, loadScript, methodText, placeMarks, verifyFor } from "./marks.js";
 
 const kMaxAxes = 1500;  // axis lines drawn at most (evenly subsampled beyond), so the strokes stay visible
+const kMaxListed = 200;  // collisions listed at most (all are drawn)
+const kClearanceColour = 0xff8c00, kCollisionColour = 0xe0006e;
 
 function hashOptions() {
   const o = {};
@@ -69,6 +75,19 @@ function lineSegments(positions, colours, colour, opacity = 1) {
   return new THREE.LineSegments(g, m);
 }
 
+// Markers drawn over everything (no depth test), a fixed size on screen, so that a mark inside
+// the strokes still shows.
+function markerPoints(points, colour, size) {
+  const g = new THREE.BufferGeometry();
+  g.setAttribute("position", new THREE.BufferAttribute(new Float32Array(points.flat()), 3));
+  const m = new THREE.PointsMaterial({ color: colour, size, sizeAttenuation: false, depthTest: false, transparent: true });
+  const p = new THREE.Points(g, m);
+  p.renderOrder = 1;
+  return p;
+}
+
+const cssColour = (c) => "#" + c.toString(16).padStart(6, "0");
+
 function fitCamera(camera, controls, box) {
   const centre = box.getCenter(new THREE.Vector3());
   const radius = Math.max(box.getSize(new THREE.Vector3()).length() / 2, 1);
@@ -85,13 +104,21 @@ function fmt(x, digits = 3) {
   return Number.isFinite(x) ? x.toFixed(digits) : "–";
 }
 
-function main() {
+async function main() {
   const opts = hashOptions();
   if (opts.panel === "0") document.getElementById("panel").style.display = "none";  // the canvas alone
-  const plan = parseGstar(window.ISOLAYER_GCODE || "");
+  const planned = window.ISOLAYER_PLAN;
+  const loaded = await loadScript(planned?.verify_script);
+  const verified = verifyFor(planned, loaded, window.ISOLAYER_VERIFY);
+  const clearance = clearanceMarks(planned);
+  const wanted = new Set([...clearance, ...verified.collisions].map((m) => m.line));
+  const plan = parseGstar(window.ISOLAYER_GCODE || "", wanted);
   const info = document.getElementById("info");
   const built = buildPrints(plan);
   const layerCount = Math.max(plan.layers.length, 1);
+  const clearancePlaced = placeMarks(clearance, plan, layerCount);
+  const collisionsPlaced = placeMarks(verified.collisions, plan, layerCount);
+  document.getElementById("method").textContent = methodText(planned?.layers_method);
 
   const canvas = document.getElementById("view");
   let renderer;
@@ -120,10 +147,52 @@ function main() {
   const travelPositions = new Float32Array(plan.travels.flatMap((t) => [...t.from, ...t.to]));
   const travelLines = lineSegments(travelPositions, null, 0xb0b0b0, 0.8);
   scene.add(travelLines);
+  const clearancePoints = markerPoints(clearancePlaced.marks.map((m) => m.to), kClearanceColour, 5);
+  scene.add(clearancePoints);
+  const collisionPoints = markerPoints(collisionsPlaced.marks.map((m) => m.point), kCollisionColour, 9);
+  scene.add(collisionPoints);
+  // From each colliding move's end to where its head meets material: which move hit what.
+  const collisionLinks = lineSegments(new Float32Array(collisionsPlaced.marks.flatMap((m) => [...m.to, ...m.point])), null,
+                                      kCollisionColour, 0.8);
+  collisionLinks.material.depthTest = false;
+  collisionLinks.renderOrder = 1;
+  scene.add(collisionLinks);
   fitCamera(camera, controls, box);
 
   const el = (id) => document.getElementById(id);
   const slider = el("layer"), colourSel = el("colour"), axesBox = el("axes"), travelBox = el("travel");
+  const clearanceBox = el("clearance"), collisionsBox = el("collisions");
+  el("clearance-swatch").style.background = cssColour(kClearanceColour);
+  el("collision-swatch").style.background = cssColour(kCollisionColour);
+  const maxChange = clearancePlaced.marks.reduce((m, c) => Math.max(m, c.angle), 0);
+  el("clearance-label").textContent = !planned?.clearance?.checked ? "axes not checked for head clearance"
+    : `${clearancePlaced.marks.length} points with the axis turned for head clearance` +
+      (clearancePlaced.marks.length ? ` (up to ${fmt((maxChange * 180) / Math.PI, 1)}°)` : "");
+  el("collision-label").textContent = verified.status === "verified"
+    ? `${collisionsPlaced.marks.length} moves whose head collides (verify)` : "collisions: not verified";
+  el("verify-status").textContent = verified.status === "none"
+    ? `no ${planned?.verify_script ?? "verifier's script"} beside this page: isolayer verify DIR writes it`
+    : verified.status === "stale" ? `${planned.verify_script} judged another G*-code than this page's: run isolayer verify DIR again`
+    : `verify: ${verified.passed ? "passes" : "fails"}` + (verified.failures.length ? ` — ${verified.failures.join("; ")}` : "");
+  const list = el("collision-list");
+  collisionsPlaced.marks.slice(0, kMaxListed).forEach((c) => {
+    const li = document.createElement("li");
+    li.textContent = collisionText(c, plan.blocks);
+    li.dataset.layer = String(c.layer);
+    li.dataset.line = String(c.line);
+    li.addEventListener("click", () => {  // show the layers up to the collision's, looking at it
+      slider.value = String(c.layer);
+      controls.target.set(...c.point);
+      controls.update();
+      update();
+    });
+    list.appendChild(li);
+  });
+  if (collisionsPlaced.marks.length > kMaxListed) {
+    const li = document.createElement("li");
+    li.textContent = `… and ${collisionsPlaced.marks.length - kMaxListed} more (verify.h5 collisions/*)`;
+    list.appendChild(li);
+  }
   slider.max = String(layerCount - 1);
   slider.value = String(Math.min(layerCount - 1, Number(opts.layer ?? layerCount - 1)));
   if (!plan.canThickness) {
@@ -133,6 +202,8 @@ function main() {
   colourSel.value = opts.color === "thickness" && plan.canThickness ? "thickness" : "layer";
   axesBox.checked = opts.axes !== "0";
   travelBox.checked = opts.travel === "1";
+  clearanceBox.checked = opts.clearance !== "0";
+  collisionsBox.checked = opts.collisions !== "0";
 
   const render = () => renderer.render(scene, camera);
   const update = () => {
@@ -142,6 +213,11 @@ function main() {
     axisLines.geometry.setDrawRange(0, 2 * (shown ? axes.prefixByPrint[shown - 1] : 0));
     axisLines.visible = axesBox.checked;
     travelLines.visible = travelBox.checked;
+    clearancePoints.geometry.setDrawRange(0, clearancePlaced.prefix[s] ?? 0);
+    clearancePoints.visible = clearanceBox.checked;
+    collisionPoints.geometry.setDrawRange(0, collisionsPlaced.prefix[s] ?? 0);
+    collisionLinks.geometry.setDrawRange(0, 2 * (collisionsPlaced.prefix[s] ?? 0));
+    collisionPoints.visible = collisionLinks.visible = collisionsBox.checked;
     const thickness = colourSel.value === "thickness";
     strokes.geometry.setAttribute("color", new THREE.BufferAttribute(thickness ? built.byThickness : built.byLayer, 3));
     const layer = plan.layers[s];
@@ -158,7 +234,7 @@ function main() {
     camera.updateProjectionMatrix();
     render();
   };
-  for (const c of [slider, colourSel, axesBox, travelBox]) c.addEventListener("input", update);
+  for (const c of [slider, colourSel, axesBox, travelBox, clearanceBox, collisionsBox]) c.addEventListener("input", update);
   controls.addEventListener("change", render);
   window.addEventListener("resize", resize);
 
@@ -169,10 +245,19 @@ function main() {
   Object.assign(info.dataset, {
     layers: String(plan.layers.length), prints: String(built.prints.length), travels: String(plan.travels.length),
     axes: String(axes.positions.length / 6), thicknessMin: String(built.range.lo), thicknessMax: String(built.range.hi),
+    layersMethod: planned?.layers_method ?? "", clearanceMarks: String(clearancePlaced.marks.length),
+    clearanceMissing: String(clearancePlaced.missing), verify: verified.status,
+    collisionMarks: String(collisionsPlaced.marks.length), collisionsMissing: String(collisionsPlaced.missing),
+    // Each collision as "k:line" (its block's ;LAYER: k and its G*-code line), in list order.
+    collisionPlaces: collisionsPlaced.marks.map((c) => `${plan.blocks[c.block]?.k}:${c.line}`).join(" "),
     ready: "1",
   });
   resize();
   update();
 }
 
-main();
+main().catch((e) => {
+  const info = document.getElementById("info");
+  info.textContent = "the viewer failed: " + e.message;
+  info.dataset.error = "script";
+});
