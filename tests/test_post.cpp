@@ -881,6 +881,20 @@ TEST(PostFiles, TheViewerMarksThePointsWhoseAxisTheClearanceTurned) {
   EXPECT_EQ(firsts, 2u);
   for (std::size_t i = 1; i < plan.clearance.size(); ++i) EXPECT_LT(plan.clearance[i - 1].line, plan.clearance[i].line);
 
+  // post.h5 records the plan: `isolayer view` makes the same page again from the run's files,
+  // and a plain one (saying why) for a G*-code post.h5 did not write.
+  const auto dir = test::temp_dir("post_viewer_plan");
+  write_post(dir / "post.h5", files, "bc", 1.75, {}, h5::Provenance{});
+  EXPECT_EQ(test::read_text(dir / kViewerFile), files.viewer);
+  const auto again = test::run_program("isolayer", {"view", (dir / kGStarFile).string(), "-o", (dir / "again.html").string()});
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(test::read_text(dir / "again.html"), files.viewer);
+  test::write_text(dir / kGStarFile, files.gstar + "; edited\n");
+  const auto edited = test::run_program("isolayer", {"view", (dir / kGStarFile).string(), "-o", (dir / "edited.html").string()});
+  ASSERT_EQ(edited.status, 0) << edited.err;
+  EXPECT_NE(edited.err.find("is of another G*-code"), std::string::npos) << edited.err;
+  EXPECT_EQ(test::read_text(dir / "edited.html"), viewer_html(files.gstar + "; edited\n"));
+
   // Without the clearance checked: nothing to mark, and the page says so.
   path::Toolpath unchecked;
   unchecked.passes = {disk_pass(3, 0.5, 3 * kDeg)};

@@ -113,8 +113,13 @@ TEST(Runner, RunsThenResumesWithoutRedoingWork) {
   EXPECT_EQ(test::files_in(out),
             (std::vector<std::string>{"contours.h5", "contours.xmf", "field.h5", "field.xmf", "fill.h5", "fill.xmf",
                                       "harmonic.h5", "harmonic.xmf", "path.h5", "path.xmf", "post.h5", "print.bc.gcode",
-                                      "print.gcode", "print.html", "report.json", "slice.h5", "slice.xmf", "verify.h5"}));
+                                      "print.gcode", "print.html", "print.verify.js", "report.json", "slice.h5", "slice.xmf",
+                                      "verify.h5"}));
   EXPECT_TRUE(nlohmann::json::parse(test::read_text(out / "report.json"))["gcode"].contains("estimated_time_s"));
+  // The viewer: post's page names the layer method; verify's script beside it names the G*-code it judged.
+  EXPECT_NE(test::read_text(out / "print.html").find("\"layers_method\":\"volume\""), std::string::npos);
+  EXPECT_NE(test::read_text(out / "print.verify.js").find("\"gcode_hash\":\"" + hex64(hash_file(out / "print.gcode")) + "\""),
+            std::string::npos);
   const auto report = nlohmann::json::parse(test::read_text(out / "report.json"));
   EXPECT_EQ(report["model"]["file"], "mushroom.stl");
   EXPECT_EQ(report["model"]["genus"], 0);
@@ -132,7 +137,16 @@ TEST(Runner, RunsThenResumesWithoutRedoingWork) {
   const auto second = run_demo(out);
   ASSERT_EQ(second.status, 0) << second.err;
   EXPECT_NE(second.err.find("field: up to date"), std::string::npos) << second.err;
+  EXPECT_NE(second.err.find("verify: up to date"), std::string::npos) << second.err;
   EXPECT_EQ(hash_file(out / "field.h5"), before);
+  // The viewer's script is verify's side file: gone, verify runs again (and nothing before it).
+  const std::string script = test::read_text(out / "print.verify.js");
+  std::filesystem::remove(out / "print.verify.js");
+  const auto rescripted = run_demo(out);
+  ASSERT_EQ(rescripted.status, 0) << rescripted.err;
+  EXPECT_NE(rescripted.err.find("verify: running (side file print.verify.js is missing)"), std::string::npos) << rescripted.err;
+  EXPECT_NE(rescripted.err.find("post: up to date"), std::string::npos) << rescripted.err;
+  EXPECT_EQ(test::read_text(out / "print.verify.js"), script);
 
   const auto changed = run_demo(out, {"--set", "field.base_angle_deg=2"});
   ASSERT_EQ(changed.status, 0) << changed.err;

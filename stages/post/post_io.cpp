@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "error.h"
 #include "hash.h"
 #include "text_file.h"
 
@@ -115,7 +116,36 @@ void write_post(const std::filesystem::path& output, const PrinterFiles& f, cons
                     {"accepted", collision.accept && unresolved > 0}};
   w.attribute("", "report", j.dump());
   w.attribute("", h5::kAttrSideFiles, side.dump());
+  const ViewerPlan& v = f.viewer_plan;
+  std::vector<std::int64_t> mark_line;
+  std::vector<double> mark_angle;
+  for (const ClearanceMark& m : v.clearance) {
+    mark_line.push_back(static_cast<std::int64_t>(m.line));
+    mark_angle.push_back(m.angle);
+  }
+  w.attribute("", "layers_method", v.layers_method);
+  w.attribute("", "head_clearance", v.clearance_checked ? "checked" : "off");
+  w.write("viewer/clearance_line", mark_line, "print.gcode line of the move ending at each point whose axis the head clearance turned");
+  w.write("viewer/clearance_angle", mark_angle, "the angle the head clearance turned that point's axis by", "rad");
   w.commit(provenance);
+}
+
+std::optional<ViewerPlan> read_viewer_plan(const std::filesystem::path& post_h5, std::string_view gcode_text) {
+  h5::Reader r(post_h5);
+  r.validate("post");
+  const auto side = nlohmann::json::parse(r.string_attribute("", h5::kAttrSideFiles).value_or("{}"), nullptr, false);
+  if (!side.is_object() || side.value(kGStarFile, std::string()) != hex64(hash_text(gcode_text))) return std::nullopt;
+  ViewerPlan v;
+  v.layers_method = r.string_attribute("", "layers_method").value_or("");
+  v.clearance_checked = r.string_attribute("", "head_clearance") == "checked";
+  const auto line = r.read_ints("viewer/clearance_line").data;
+  const auto angle = r.read_doubles("viewer/clearance_angle").data;
+  r.check_rows("viewer/clearance_angle", angle.size(), line.size(), "viewer/clearance_line");
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    if (line[i] < 1) throw InputError(post_h5.string() + ": viewer/clearance_line holds " + std::to_string(line[i]) + " (lines are 1-based)");
+    v.clearance.push_back({static_cast<std::size_t>(line[i]), angle[i]});
+  }
+  return v;
 }
 
 }  // namespace isolayer::post

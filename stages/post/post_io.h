@@ -5,6 +5,8 @@
 // places in the G*-code, the report fragment and, in its `side_files` attribute, the names and
 // XXH3 hashes of the files written, so that the runner can tell whether they are still fresh.
 #include <filesystem>
+#include <optional>
+#include <string_view>
 #include <string>
 
 #include "h5file.h"
@@ -26,7 +28,14 @@ struct CollisionTotals {
   bool accept = false;              // machine.accept_collisions
 };
 
+// Also records files.viewer_plan (root attributes layers_method and head_clearance, datasets
+// viewer/clearance_line and viewer/clearance_angle), so that the page can be made again.
 void write_post(const std::filesystem::path& output, const PrinterFiles& files, const std::string& kinematics,
                 double filament_diameter_mm, const CollisionTotals& collision, const h5::Provenance& provenance);
+
+// The viewer's plan post.h5 recorded for the print.gcode beside it, or nullopt where `gcode_text`
+// is not that file's text (by side_files' hash: another plan's page would mark the wrong moves).
+// @throw InputError naming the file where post.h5 is not a valid post artefact
+std::optional<ViewerPlan> read_viewer_plan(const std::filesystem::path& post_h5, std::string_view gcode_text);
 
 }  // namespace isolayer::post

@@ -5,4 +5,4 @@ target_link_libraries(isolayer_runner PUBLIC isolayer_common nlohmann_json::nloh
 isolayer_embed_at_build(isolayer_runner isolayer::run plots_script ${PROJECT_SOURCE_DIR}/tools/plots.py)
 
 add_executable(isolayer main.cpp)
-target_link_libraries(isolayer PRIVATE isolayer_runner isolayer_viewer CLI11::CLI11)
+target_link_libraries(isolayer PRIVATE isolayer_runner isolayer_viewer isolayer_post_io CLI11::CLI11)

@@ -13,6 +13,7 @@
 #include "error.h"
 #include "inspect.h"
 #include "plots.h"
+#include "post_io.h"
 #include "runner.h"
 #include "version.h"
 #include "text_file.h"
@@ -47,7 +48,22 @@ int view(const std::filesystem::path& gcode, std::filesystem::path html) {
   }
   if (html.empty()) html = std::filesystem::path(gcode).replace_extension(".html");
   try {
-    write_viewer(read_text_file(gcode), html);
+    const std::string text = read_text_file(gcode);
+    // The run's own record of this G*-code (the layer method, the clearance marks), where post.h5
+    // beside it made it: the page is then the one post wrote.
+    ViewerPlan plan;
+    const auto post_h5 = gcode.parent_path() / "post.h5";
+    if (std::filesystem::is_regular_file(post_h5, ec)) {
+      if (const auto recorded = post::read_viewer_plan(post_h5, text))
+        plan = *recorded;
+      else
+        std::cerr << "isolayer: " << post_h5.string() << " is of another G*-code than " << gcode.string()
+                  << ": the page has no layer method nor clearance marks\n";
+    }
+    write_viewer(text, html, plan);
+  } catch (const InputError& e) {
+    std::cerr << "isolayer: " << e.what() << "\n";
+    return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "isolayer: " << e.what() << "\n";
     return kExitInternal;
@@ -94,7 +110,9 @@ int main(int argc, char** argv) {
       "plots", "PNG plots of a run directory: HT histograms curved vs planar (Fig. 27), thickness per layer, layers, field");
   plots_cmd->add_option("dir", target, "a run directory")->required();
 
-  CLI::App* view_cmd = app.add_subcommand("view", "a self-contained HTML toolpath viewer of a G*-code file");
+  CLI::App* view_cmd = app.add_subcommand(
+      "view", "a self-contained HTML toolpath viewer of a G*-code file (with the layer method and the clearance marks of "
+              "post.h5 beside it; the page shows the collisions of print.verify.js beside it)");
   view_cmd->add_option("gcode", target, "the G*-code (DIR/print.gcode)")->required();
   view_cmd->add_option("-o,--output", html, "the page to write (default: the G*-code's name with .html)");
   try {
