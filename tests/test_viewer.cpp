@@ -233,8 +233,10 @@ TEST(ViewerPage, ShowsTheVerifiersCollisionsOfItsOwnGcodeOnly) {
   EXPECT_EQ(f.at("collision-places"), "2:" + std::to_string(lines[2][0]) + " 4:" + std::to_string(lines[4][2]) + " 4:" +
                                            std::to_string(lines[4][10]));
   // On the canvas: the markers' colour is there, and gone with the toggle off.
-  EXPECT_GT(collision_pixels(screenshot(page, "panel=0")), 50u);  // three 9-pixel squares and their lines
+  EXPECT_GT(collision_pixels(screenshot(page, "panel=0")), 50u);  // three 7-pixel squares and their lines
   EXPECT_EQ(collision_pixels(screenshot(page, "panel=0&collisions=0")), 0u);
+  // The slider at layers 1-2 (ordinal 1): the marks of layers 2 and 4 (ordinals) are above it.
+  EXPECT_EQ(collision_pixels(screenshot(page, "panel=0&layer=1")), 0u);
 
   // A script that judged another G*-code is not shown.
   test::write_text(page.parent_path() / kViewerVerifyScript,

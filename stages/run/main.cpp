@@ -53,17 +53,19 @@ int view(const std::filesystem::path& gcode, std::filesystem::path html) {
     // beside it made it: the page is then the one post wrote.
     ViewerPlan plan;
     const auto post_h5 = gcode.parent_path() / "post.h5";
+    // The G*-code is what the page shows: a post.h5 that cannot say more is named, not fatal.
+    const std::string without = ": the page has no layer method nor clearance marks\n";
     if (std::filesystem::is_regular_file(post_h5, ec)) {
-      if (const auto recorded = post::read_viewer_plan(post_h5, text))
-        plan = *recorded;
-      else
-        std::cerr << "isolayer: " << post_h5.string() << " is of another G*-code than " << gcode.string()
-                  << ": the page has no layer method nor clearance marks\n";
+      try {
+        if (const auto recorded = post::read_viewer_plan(post_h5, text))
+          plan = *recorded;
+        else
+          std::cerr << "isolayer: " << post_h5.string() << " is of another G*-code than " << gcode.string() << without;
+      } catch (const InputError& e) {
+        std::cerr << "isolayer: " << e.what() << without;
+      }
     }
     write_viewer(text, html, plan);
-  } catch (const InputError& e) {
-    std::cerr << "isolayer: " << e.what() << "\n";
-    return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "isolayer: " << e.what() << "\n";
     return kExitInternal;

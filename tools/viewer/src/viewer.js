@@ -147,9 +147,9 @@ async function main() {
   const travelPositions = new Float32Array(plan.travels.flatMap((t) => [...t.from, ...t.to]));
   const travelLines = lineSegments(travelPositions, null, 0xb0b0b0, 0.8);
   scene.add(travelLines);
-  const clearancePoints = markerPoints(clearancePlaced.marks.map((m) => m.to), kClearanceColour, 5);
+  const clearancePoints = markerPoints(clearancePlaced.marks.map((m) => m.to), kClearanceColour, 4);
   scene.add(clearancePoints);
-  const collisionPoints = markerPoints(collisionsPlaced.marks.map((m) => m.point), kCollisionColour, 9);
+  const collisionPoints = markerPoints(collisionsPlaced.marks.map((m) => m.point), kCollisionColour, 7);
   scene.add(collisionPoints);
   // From each colliding move's end to where its head meets material: which move hit what.
   const collisionLinks = lineSegments(new Float32Array(collisionsPlaced.marks.flatMap((m) => [...m.to, ...m.point])), null,
@@ -173,7 +173,12 @@ async function main() {
   el("verify-status").textContent = verified.status === "none"
     ? `no ${planned?.verify_script ?? "verifier's script"} beside this page: isolayer verify DIR writes it`
     : verified.status === "stale" ? `${planned.verify_script} judged another G*-code than this page's: run isolayer verify DIR again`
-    : `verify: ${verified.passed ? "passes" : "fails"}` + (verified.failures.length ? ` — ${verified.failures.join("; ")}` : "");
+    : `verify: ${verified.passed ? "passes" : `fails ${verified.failures.length} check${verified.failures.length === 1 ? "" : "s"}`}`;
+  for (const f of verified.failures ?? []) {  // one line each, naming the worst place
+    const li = document.createElement("li");
+    li.textContent = f;
+    el("verify-failures").appendChild(li);
+  }
   const list = el("collision-list");
   collisionsPlaced.marks.slice(0, kMaxListed).forEach((c) => {
     const li = document.createElement("li");
