@@ -3,12 +3,15 @@
 // missing makes the artefact stale.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
 #include "cli.h"
+#include "gstar_code.h"
 #include "h5file.h"
 #include "post_fixtures.h"
 #include "post_io.h"
@@ -19,6 +22,82 @@
 using namespace isolayer;
 using namespace isolayer::post;
 using namespace isolayer::test;
+using Vec3 = Eigen::Vector3d;
+
+// The viewer's marks of the points whose axis the head clearance turned: each names the line
+// of the G*-code move that ends at the point (a print move; for a stroke's first point the
+// travel's last move onto it), with the angle; strokes not checked give none.
+TEST(PostFiles, TheViewerMarksThePointsWhoseAxisTheClearanceTurned) {
+  path::Toolpath tp;
+  tp.passes = {disk_pass(3, 0.5, 3 * kDeg)};
+  ASSERT_EQ(tp.passes[0].strokes.size(), 3u);
+  struct Expected {
+    Vec3 at;
+    double angle;
+    bool first;
+  };
+  std::vector<Expected> expected;
+  for (int k = 0; k < 2; ++k) {  // the third ring: not checked
+    path::Stroke& s = tp.passes[0].strokes[std::size_t(k)];
+    s.clearance_change.assign(s.size(), 0.0);
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if ((k == 0 && i % 3 == 1) || i == 0) {  // ring 1: every third point from the second; both rings' first
+        s.clearance_change[i] = 0.001 * double(i + 1) + 0.1 * k;
+        expected.push_back({s.positions[i], s.clearance_change[i], i == 0});
+      }
+  }
+  PostOptions o;
+  const PrinterFiles files = make_printer_files(tp, {rectangle(-4, 4, -4, 4, 0.5)}, o, {"test"}, "volume");
+  const ViewerPlan& plan = files.viewer_plan;
+  EXPECT_EQ(plan.layers_method, "volume");
+  EXPECT_TRUE(plan.clearance_checked);
+  ASSERT_EQ(plan.clearance.size(), expected.size());
+  EXPECT_EQ(files.viewer, viewer_html(files.gstar, plan));
+  const std::vector<Move> written = parse_gstar(files.gstar, "print.gcode");
+  std::map<std::size_t, std::size_t> by_line;
+  for (std::size_t i = 0; i < written.size(); ++i) by_line[written[i].line] = i;
+  std::size_t firsts = 0;
+  for (const ClearanceMark& m : plan.clearance) {
+    ASSERT_EQ(by_line.count(m.line), 1u) << "line " << m.line << " holds no move";
+    const std::size_t w = by_line[m.line];
+    // The expected point this mark is (positions are distinct across the rings).
+    const auto e = std::find_if(expected.begin(), expected.end(),
+                                [&](const Expected& x) { return (x.at - written[w].tip).norm() < 1e-4; });
+    ASSERT_NE(e, expected.end()) << "line " << m.line << " ends at no marked point: " << written[w].tip.transpose();
+    EXPECT_DOUBLE_EQ(m.angle, e->angle);
+    if (e->first) {
+      ++firsts;
+      EXPECT_NE(written[w].kind, Move::Kind::Print) << "a stroke's first point is reached by its travel";
+      ASSERT_LT(w + 1, written.size());
+      EXPECT_EQ(written[w + 1].kind, Move::Kind::Print) << "the stroke's first print move follows";
+    } else {
+      EXPECT_EQ(written[w].kind, Move::Kind::Print);
+    }
+  }
+  EXPECT_EQ(firsts, 2u);
+  for (std::size_t i = 1; i < plan.clearance.size(); ++i) EXPECT_LT(plan.clearance[i - 1].line, plan.clearance[i].line);
+
+  // post.h5 records the plan: `isolayer view` makes the same page again from the run's files,
+  // and a plain one (saying why) for a G*-code post.h5 did not write.
+  const auto dir = test::temp_dir("post_viewer_plan");
+  write_post(dir / "post.h5", files, "bc", 1.75, {}, h5::Provenance{});
+  EXPECT_EQ(test::read_text(dir / kViewerFile), files.viewer);
+  const auto again = test::run_program("isolayer", {"view", (dir / kGStarFile).string(), "-o", (dir / "again.html").string()});
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(test::read_text(dir / "again.html"), files.viewer);
+  test::write_text(dir / kGStarFile, files.gstar + "; edited\n");
+  const auto edited = test::run_program("isolayer", {"view", (dir / kGStarFile).string(), "-o", (dir / "edited.html").string()});
+  ASSERT_EQ(edited.status, 0) << edited.err;
+  EXPECT_NE(edited.err.find("is of another G*-code"), std::string::npos) << edited.err;
+  EXPECT_EQ(test::read_text(dir / "edited.html"), viewer_html(files.gstar + "; edited\n"));
+
+  // Without the clearance checked: nothing to mark, and the page says so.
+  path::Toolpath unchecked;
+  unchecked.passes = {disk_pass(3, 0.5, 3 * kDeg)};
+  const ViewerPlan none = make_printer_files(unchecked, {rectangle(-4, 4, -4, 4, 0.5)}, o, {"test"}, "surface").viewer_plan;
+  EXPECT_FALSE(none.clearance_checked);
+  EXPECT_TRUE(none.clearance.empty());
+}
 
 TEST(PostFiles, SideFilesThatChangeMakeTheArtefactStale) {
   path::Toolpath tp;
@@ -27,7 +106,7 @@ TEST(PostFiles, SideFilesThatChangeMakeTheArtefactStale) {
   PostOptions o;
   o.kinematics = "bc";
   o.machine = MachineCodeOptions{};
-  const PrinterFiles files = make_printer_files(tp, {rectangle(-4, 4, -4, 4, 0.5)}, o, {"test"});
+  const PrinterFiles files = make_printer_files(tp, {rectangle(-4, 4, -4, 4, 0.5)}, o, {"test"}, "surface");
   ASSERT_TRUE(files.replay);
   const auto dir = test::temp_dir("post_side_files");
   h5::Provenance prov;
