@@ -92,6 +92,10 @@ class HeadClearance {
   // mm: the sweep between points checked at poses no head point moves more than twice this
   // between (machine.sweep_tolerance_mm, whose default this is until path's main sets it).
   void set_sweep_tolerance(double mm) { sweep_tolerance_ = mm; }
+  // rad: check_between is skipped by clear_stroke_axes between two points whose axes it kept
+  // turning less than this (path.sweep_quiet_turn_deg; plan_patch sets it).
+  void set_quiet_turn(double rad) { quiet_turn_ = rad; }
+  double quiet_turn() const { return quiet_turn_; }
 
   // The beads the patch has printed so far (not owned; nullptr: none), checked beside the
   // surfaces printed before it: plan_patch adds each stroke once its axes are final.
@@ -121,7 +125,8 @@ class HeadClearance {
   const PrintedBeads* own_ = nullptr;
   double laying_ = 0;
   mutable double own_up_to_ = -1;
-  double sweep_tolerance_ = 0.25;  // at_arc's: the own stroke's beads laid up to here count
+  double sweep_tolerance_ = 0.25;
+  double quiet_turn_ = 0;  // at_arc's: the own stroke's beads laid up to here count
   mutable std::size_t queries_ = 0;
   mutable std::vector<const part::TriangleHierarchy*> near_;  // scratch: surfaces within reach of one pose
 };

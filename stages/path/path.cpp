@@ -214,6 +214,7 @@ std::vector<Pass> plan_patch(const LayerPatchView& patch, const Vec3& start, con
   if (patch.clearance) {
     clearance.emplace(*patch.clearance);
     clearance->set_printed(&printed);
+    clearance->set_quiet_turn(o.sweep_quiet_turn);
   }
   std::vector<Pass> passes;
   for (int j = 1; j <= n; ++j) {

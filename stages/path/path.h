@@ -26,6 +26,9 @@ struct PathOptions {
   int smoothing_half_window = 2;    // Fig. 15: two before, two after
   AxisCone axis_cone;               // the axes the machine reaches and the HT cone about q' -> q
   int axis_candidates = 60;         // supported axes tried per point whose head is not clear (besides q' -> q)
+  // rad: segments between two points whose axes the clearance kept, turning less than this,
+  // are not checked between their ends (path.sweep_quiet_turn_deg: 2°)
+  double sweep_quiet_turn = 0.034906585039886591;
   RingOrderOptions order;
   HeatGeodesicsOptions geodesics{.intrinsic_delaunay = true};  // the in-layer distance (rings.h)
   // Thin walls: a patch narrower than two beads (nowhere s_d from its boundary) but at least half
