@@ -127,6 +127,39 @@ TEST(Path, ThinWallsGetOneRingAtHalfTheirWidthAndNarrowerPatchesAreReported) {
   EXPECT_EQ(st.rings, 1u);
 }
 
+// A closed layer patch (no boundary vertex: the volume field's iso-surface about a local maximum
+// inside the part): a tetrahedron 0.3 mm across is a narrow patch (the horse's speck of 4
+// faces, where boundary_distance stopped the run with an internal error); one 3 mm across is
+// refused naming the patch and the place (the middle of its box: (1.5, 1.5, 6.5)).
+TEST(Path, ClosedPatchesAreNarrowOrRefusedByTheirSize) {
+  path::PathOptions o;  // s_d = 1 mm
+  for (const double size : {0.3, 3.0}) {
+    Layer l;
+    l.mesh.V.resize(4, 3);
+    l.mesh.V << 0, 0, 0, size, 0, 0, 0, size, 0, 0, 0, size;
+    l.mesh.V.col(2).array() += 5;
+    l.mesh.F.resize(4, 3);
+    l.mesh.F << 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3;
+    l.on_boundary.assign(4, false);
+    l.support = l.mesh.V;
+    l.support.col(2).array() -= 0.5;
+    path::PatchStatistics st;
+    if (size < o.step_over) {
+      EXPECT_TRUE(path::plan_patch(view(l), Vec3(100, 0, 1), o, &st).empty());
+      EXPECT_TRUE(st.narrow);
+      EXPECT_NEAR(st.area, 0.5 * size * size * (3 + std::sqrt(3.0)), 1e-9);
+      continue;
+    }
+    try {
+      path::plan_patch(view(l), Vec3(100, 0, 1), o, &st);
+      ADD_FAILURE() << "a closed patch 3 mm across was planned";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("closed layer patch"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("(1.500000, 1.500000, 6.500000)"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Path, SeamsOfSuccessiveRingsDoNotLineUp) {
   const Layer l = disk_layer(10, 40, 1.0, [](const Vec3& p) { return Vec3(p.x(), p.y(), 0.5); });
   const auto passes = path::plan_patch(view(l), Vec3(100, 0, 1), path::PathOptions{});

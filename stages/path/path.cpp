@@ -157,6 +157,23 @@ std::vector<Pass> plan_patch(const LayerPatchView& patch, const Vec3& start, con
   if (patch.support->rows() != patch.mesh->V.rows() || patch.on_boundary->size() != std::size_t(patch.mesh->V.rows()))
     throw std::invalid_argument("plan_patch: patch " + std::to_string(patch.index) +
                                 ": per-vertex data does not match the mesh");
+  // A closed patch (no boundary vertex): an iso-surface of the volume field closed about a
+  // local maximum inside the part. One smaller than a bead across (a speck of the voxel field,
+  // the horse's 0.3 mm one of 4 faces) is a narrow patch like any other, not printed and said
+  // so; a larger one no nozzle can reach from outside, and is refused naming the place.
+  if (std::none_of(patch.on_boundary->begin(), patch.on_boundary->end(), [](bool b) { return b; })) {
+    const Eigen::Vector3d lo = patch.mesh->V.colwise().minCoeff().transpose(), hi = patch.mesh->V.colwise().maxCoeff().transpose();
+    if ((hi - lo).norm() >= o.step_over)
+      throw InputError("layer " + std::to_string(patch.order) + " (δ = " + std::to_string(patch.delta) + " mm), patch " +
+                       std::to_string(patch.index) + ": a closed layer patch (no boundary) " + std::to_string((hi - lo).norm()) +
+                       " mm across at " + point_text(0.5 * (lo + hi)) +
+                       ": the field has a local maximum inside the part there, which no nozzle reaches from outside");
+    st.narrow = true;
+    st.area = face_areas(*patch.mesh).sum();
+    st.width = (hi - lo).norm();
+    st.widest = 0.5 * (lo + hi);
+    return {};
+  }
   Points3 offset = patch.mesh->V - *patch.support;
   Eigen::VectorXd distance = boundary_distance(*patch.mesh, *patch.on_boundary, o.geodesics);
   // A patch under two beads wide is meshed about one triangle across (the layer edge is s_d):
