@@ -22,7 +22,7 @@ endfunction()
 
 isolayer_test(test_artefacts SOURCES test_h5file.cpp test_params.cpp)
 isolayer_test(test_geodesics SOURCES test_heat_geodesics.cpp LIBS isolayer_field isolayer_meshio)
-isolayer_test(test_field SOURCES test_field.cpp LIBS isolayer_field_io isolayer_meshio)
+isolayer_test(test_field SOURCES test_field.cpp LIBS isolayer_field_io isolayer_field isolayer_meshio)
 isolayer_test(test_remeshing SOURCES test_remeshing.cpp LIBS isolayer_field isolayer_meshio)
 isolayer_test(test_mesh_validation SOURCES test_mesh_validation.cpp LIBS isolayer_meshio)
 isolayer_test(test_bad_inputs SOURCES test_bad_inputs.cpp LIBS isolayer_meshio nlohmann_json::nlohmann_json)
@@ -56,7 +56,7 @@ isolayer_test(test_volume_field SOURCES test_volume_field.cpp LIBS isolayer_slic
 # The post stage, one file per module (the kinematics its machine G-code runs on included).
 isolayer_test(test_post SOURCES test_kinematics.cpp test_gstar_code.cpp test_travel.cpp test_travel_search.cpp
   test_machine_gcode.cpp test_printer_files.cpp test_run_summary.cpp LIBS isolayer_post_io isolayer_runner nlohmann_json::nlohmann_json)
-isolayer_test(test_path SOURCES test_path.cpp LIBS isolayer_path_io isolayer_printed_part)
+isolayer_test(test_path SOURCES test_path.cpp LIBS isolayer_path_io isolayer_path isolayer_printed_part)
 isolayer_test(test_clearance SOURCES test_clearance.cpp LIBS isolayer_path)
 isolayer_test(test_printed_beads SOURCES test_printed_beads.cpp LIBS isolayer_path)
 

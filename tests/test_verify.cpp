@@ -12,8 +12,8 @@
 #include <random>
 #include <set>
 
-#include "gstar_code.h"
 #include "hash.h"
+#include "post/gstar_code.h"
 #include "shapes.h"
 #include "solid_columns.h"
 #include "verify.h"

@@ -3,7 +3,7 @@
 #include "contours_io.h"
 #include "contours_params.h"
 #include "error.h"
-#include "field_io.h"
+#include "field/field_io.h"
 #include "log.h"
 #include "stage_cli.h"
 

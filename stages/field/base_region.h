@@ -3,19 +3,11 @@
 // the part whose normals point down.
 #include <vector>
 
+#include "field_result.h"
 #include "mesh.h"
 #include "mesh_geometry.h"
 
 namespace isolayer::field {
-
-struct BaseRegion {
-  std::vector<bool> face_is_base;
-  std::vector<bool> vertex_is_base;
-  Loops l0;           // boundary loops of S0, vertex indices
-  double z = 0;       // the base plane
-  double area = 0;    // mm²
-  std::size_t face_count = 0;
-};
 
 struct BaseOptions {
   double max_angle_deg = 1.0;  // a base face's normal is within this of -Z

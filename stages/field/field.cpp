@@ -8,22 +8,6 @@
 
 namespace isolayer::field {
 
-FieldMethod field_method(const std::string& name) {
-  if (name == "heat") return FieldMethod::Heat;
-  if (name == "exact") return FieldMethod::Exact;
-  if (name == "height") return FieldMethod::Height;
-  throw std::invalid_argument("unknown field method " + name);
-}
-
-std::string field_method_name(FieldMethod m) {
-  switch (m) {
-    case FieldMethod::Heat: return "heat";
-    case FieldMethod::Exact: return "exact";
-    case FieldMethod::Height: return "height";
-  }
-  return "?";
-}
-
 std::vector<int> base_vertices(const BaseRegion& base) {
   std::vector<int> v;
   for (std::size_t i = 0; i < base.vertex_is_base.size(); ++i)

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "base_region.h"
+#include "field_result.h"
 #include "geodesic_field.h"
 #include "heat_geodesics.h"
 #include "mesh.h"
@@ -34,19 +35,6 @@ struct FieldOptions {
   RemeshOptions remesh_options;
   FieldMethod method = FieldMethod::Heat;
   HeatGeodesicsOptions heat;
-};
-
-struct FieldResult {
-  TriangleMesh mesh;                 // as used: part frame, base on z = 0
-  Eigen::Matrix4d transform;         // input coordinates -> part frame
-  BaseRegion base;
-  FieldMethod method = FieldMethod::Heat;
-  Eigen::VectorXd delta;             // δ* per vertex, mm
-  double delta_max = 0;
-  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> normals;  // unit vertex normals
-  RemeshReport remesh;
-  bool cut = false;
-  std::vector<std::string> notes;    // what was done to the mesh, one line each
 };
 
 // @param input the validated solid, mm

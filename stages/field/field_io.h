@@ -2,7 +2,7 @@
 // field.h5: what the field stage hands on (schemas/field.json).
 #include <filesystem>
 
-#include "field.h"
+#include "field_result.h"
 #include "h5file.h"
 
 namespace isolayer::field {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "base_region.h"
+#include "field_result.h"
 #include "mesh.h"
 #include "process_defaults.h"
 
@@ -34,22 +35,6 @@ struct RemeshOptions {
   std::optional<double> tolerance;
   double tolerance_factor = 0.3;
   int max_attempts = 4;           // remeshings tried, each keeping more around the defects as given
-};
-
-struct RemeshReport {
-  std::size_t faces_needing = 0;   // faces that failed the quality test
-  std::size_t faces_remeshed = 0;  // faces in the remeshed region (with its one-ring margin), protected ones excluded
-  std::size_t degenerate_removed = 0;  // zero-area faces removed first
-  std::size_t faces_before = 0, faces_after = 0;
-  double target_edge = 0;  // the edge length used: the option, or the median edge if finer
-  double tolerance = 0;    // mm: the distance to the input allowed (the option, or the factor × target_edge)
-  int attempts = 0;        // remeshings run: 1 when the first one passed the checks
-  // What the checks found in the first remeshing (0 when it passed).
-  std::size_t first_crossing_pairs = 0, first_far_points = 0, first_degenerate_faces = 0;
-  std::size_t faces_kept = 0;    // faces of the region kept as given because remeshing them broke the mesh
-  std::size_t regions_kept = 0;  // edge-connected clusters of those faces
-  bool kept_input = false;       // no remeshing passed the checks: the mesh is used as given
-  double hausdorff_mm = 0;       // sampled distance between the mesh used and the input (check_remeshed)
 };
 
 // Faces that fail the quality test: too long an edge or too thin.

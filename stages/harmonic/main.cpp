@@ -3,7 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include "clip_to_solid.h"
-#include "field_io.h"
+#include "field/field_io.h"
 #include "fill_io.h"
 #include "harmonic.h"
 #include "harmonic_io.h"

@@ -18,7 +18,7 @@
 #include "path_io.h"
 #include "path_params.h"
 #include "point_text.h"
-#include "slice_io.h"
+#include "slice/slice_io.h"
 #include "stage_cli.h"
 #include "surface_trees.h"
 

@@ -1,8 +1,15 @@
 # The post stage: G*-code, travels, tilting-rotary table kinematics and machine G-code
 # (algorithm library), its artefact I/O and the thin main.
-add_library(isolayer_post STATIC gstar_code.cpp travel.cpp travel_search.cpp machine_gcode.cpp post_params.cpp printer_files.cpp)
-target_include_directories(isolayer_post PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/stages/path)
-target_link_libraries(isolayer_post PUBLIC isolayer_common isolayer_printed_part isolayer_viewer PRIVATE TBB::tbb)
+# The G*-code (gstar_code.h: written and parsed) and the machine file (machine_gcode.h: written,
+# its joints read back): the formats of the files post writes, which verify reads without
+# post's travel planning behind them.
+add_library(isolayer_gcode STATIC gstar_code.cpp machine_gcode.cpp)
+target_include_directories(isolayer_gcode PUBLIC ${PROJECT_SOURCE_DIR}/stages)
+target_link_libraries(isolayer_gcode PUBLIC isolayer_common)
+
+add_library(isolayer_post STATIC travel.cpp travel_search.cpp post_params.cpp printer_files.cpp)
+target_include_directories(isolayer_post PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(isolayer_post PUBLIC isolayer_common isolayer_gcode isolayer_toolpath isolayer_printed_part isolayer_viewer PRIVATE TBB::tbb)
 
 add_library(isolayer_post_io STATIC post_io.cpp)
 target_link_libraries(isolayer_post_io PUBLIC isolayer_post PRIVATE nlohmann_json::nlohmann_json)

@@ -8,11 +8,11 @@
 #include "error.h"
 #include "h5file.h"
 #include "log.h"
-#include "path_io.h"
+#include "path/path_io.h"
 #include "post_io.h"
 #include "post_params.h"
 #include "printer_files.h"
-#include "slice_io.h"
+#include "slice/slice_io.h"
 #include "stage_cli.h"
 #include "version.h"
 

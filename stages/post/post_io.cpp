@@ -74,8 +74,6 @@ nlohmann::json report(const PrinterFiles& f, const std::string& kinematics, doub
 
 }  // namespace
 
-std::string machine_file_name(const std::string& kinematics) { return "print." + kinematics + ".gcode"; }
-
 void write_post(const std::filesystem::path& output, const PrinterFiles& f, const std::string& kinematics,
                 double filament_diameter, const CollisionTotals& collision, const h5::Provenance& provenance) {
   const auto dir = output.parent_path();

@@ -9,16 +9,11 @@
 #include <string_view>
 #include <string>
 
+#include "file_names.h"
 #include "h5file.h"
 #include "printer_files.h"
 
 namespace isolayer::post {
-
-inline constexpr const char* kGStarFile = "print.gcode";
-inline constexpr const char* kViewerFile = "print.html";  // the self-contained toolpath viewer
-
-// The machine file's name: print.<kinematics>.gcode.
-std::string machine_file_name(const std::string& kinematics);
 
 // The report's `collision` key (docs/DESIGN.md) gains the travels no clear route was found for:
 // `unresolved` becomes the path's unresolved points plus these travels, `accepted` whether

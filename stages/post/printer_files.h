@@ -9,7 +9,7 @@
 
 #include "machine_gcode.h"
 #include "post_params.h"
-#include "toolpath.h"
+#include "path/toolpath.h"
 #include "travel.h"
 #include "viewer.h"
 

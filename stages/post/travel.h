@@ -18,7 +18,7 @@
 #include "gstar_code.h"
 #include "travel_search.h"
 #include "mesh.h"
-#include "toolpath.h"
+#include "path/toolpath.h"
 
 namespace isolayer::post {
 

@@ -13,8 +13,11 @@ target_include_directories(isolayer_slice_decomposition PUBLIC ${CMAKE_CURRENT_S
 target_link_libraries(isolayer_slice_decomposition PUBLIC isolayer_printed_part isolayer_volume_field isolayer_contours isolayer_fill
                       isolayer_harmonic isolayer_field TBB::tbb PRIVATE isolayer_meshio)
 
+# slice.h5 (decomposition_result.h written, slice_layers.h read back): path and post read it
+# without the decomposition behind it.
 add_library(isolayer_slice_io STATIC slice_io.cpp)
-target_link_libraries(isolayer_slice_io PUBLIC isolayer_slice_decomposition PRIVATE nlohmann_json::nlohmann_json)
+target_include_directories(isolayer_slice_io PUBLIC ${PROJECT_SOURCE_DIR}/stages)
+target_link_libraries(isolayer_slice_io PUBLIC isolayer_common PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(isolayer-slice main.cpp)
-target_link_libraries(isolayer-slice PRIVATE isolayer_slice_io isolayer_field_io)
+target_link_libraries(isolayer-slice PRIVATE isolayer_slice_io isolayer_slice_decomposition isolayer_field_io)

@@ -5,7 +5,7 @@
 #include "contours_params.h"
 #include "decomposition.h"
 #include "error.h"
-#include "field_io.h"
+#include "field/field_io.h"
 #include "fill_params.h"
 #include "harmonic_params.h"
 #include "log.h"

@@ -4,24 +4,17 @@
 #include <filesystem>
 #include <string>
 
-#include "decomposition.h"
+#include "decomposition_result.h"
 #include "h5file.h"
+#include "slice_layers.h"
 
 namespace isolayer::slice {
 
 void write_slice(const std::filesystem::path& path, const Decomposition& curved, const Decomposition& planar,
                  double ht_threshold, const h5::Provenance& provenance);
 
-// The final curved layer patches as the path stage (supporting points, boundary) and the post
-// stage (meshes for its travel check) need them, in slice.h5's patch order.
-struct SliceLayers {
-  std::vector<TriangleMesh> meshes;
-  std::vector<int> order;
-  std::vector<double> delta;
-  std::vector<Points3> support;            // per patch, per vertex: the supporting point q'
-  std::vector<std::vector<bool>> on_boundary;
-  std::string method;  // what made the layers: "surface" (the paper's) or "volume"
-};
+// The final curved layer patches (slice_layers.h), in slice.h5's patch order.
+// @throw InputError naming the file and the problem (schema, checksums, misshapen datasets)
 SliceLayers read_slice_layers(const std::filesystem::path& path);
 
 }  // namespace isolayer::slice

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "gstar_code.h"
+#include "post/gstar_code.h"
 #include "printhead.h"
 #include "process_defaults.h"
 

@@ -3,11 +3,11 @@
 // fails the [verify] thresholds is written and reported, and ends with exit status 3 unless
 // verify.accept is set.
 #include "error.h"
-#include "field_io.h"
-#include "gstar_code.h"
+#include "field/field_io.h"
 #include "log.h"
-#include "machine_gcode.h"
-#include "post_io.h"
+#include "post/file_names.h"
+#include "post/gstar_code.h"
+#include "post/machine_gcode.h"
 #include "stage_cli.h"
 #include "text_file.h"
 #include "verify.h"

@@ -1,11 +1,11 @@
 #include "stage_readers.h"
 
 #include "contours_io.h"
-#include "field_io.h"
+#include "field/field_io.h"
 #include "fill_io.h"
 #include "harmonic_io.h"
-#include "path_io.h"
-#include "slice_io.h"
+#include "path/path_io.h"
+#include "slice/slice_io.h"
 
 namespace isolayer::test {
 

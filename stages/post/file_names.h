@@ -1,0 +1,14 @@
+#pragma once
+// The names of the files the post stage writes beside post.h5, for the stages that read them
+// (verify reads print.gcode and the machine file from post.h5's folder): no algorithm behind it.
+#include <string>
+
+namespace isolayer::post {
+
+inline constexpr const char* kGStarFile = "print.gcode";
+inline constexpr const char* kViewerFile = "print.html";  // the self-contained toolpath viewer
+
+// The machine file's name: print.<kinematics>.gcode.
+inline std::string machine_file_name(const std::string& kinematics) { return "print." + kinematics + ".gcode"; }
+
+}  // namespace isolayer::post
