@@ -7,7 +7,8 @@ target_include_directories(isolayer_verify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isolayer_verify PUBLIC isolayer_common isolayer_gcode isolayer_surface_trees PRIVATE TBB::tbb)
 
 add_library(isolayer_verify_io STATIC verify_io.cpp)
-target_link_libraries(isolayer_verify_io PUBLIC isolayer_verify nlohmann_json::nlohmann_json)
+# verify.h5, and the verdict put into the toolpath viewer beside print.gcode.
+target_link_libraries(isolayer_verify_io PUBLIC isolayer_verify nlohmann_json::nlohmann_json PRIVATE isolayer_viewer)
 
 add_executable(isolayer-verify main.cpp)
 target_link_libraries(isolayer-verify PRIVATE isolayer_verify_io isolayer_field_io)

@@ -10,7 +10,7 @@
 #include "gstar_code.h"
 #include "kinematics.h"
 #include "mesh.h"
-#include "toolpath.h"
+#include "path/toolpath.h"
 
 namespace isolayer::test {
 
