@@ -3,7 +3,7 @@
 #include "contours_io.h"
 #include "field/field_io.h"
 #include "fill_io.h"
-#include "harmonic_io.h"
+#include "harmonic/harmonic_io.h"
 #include "path/path_io.h"
 #include "slice/slice_io.h"
 
