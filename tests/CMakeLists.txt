@@ -37,6 +37,9 @@ target_include_directories(isolayer_stage_readers PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(isolayer_stage_readers PUBLIC isolayer_field_io isolayer_contours_io isolayer_fill_io
   isolayer_harmonic_io isolayer_slice_io isolayer_path_io)
 isolayer_test(test_stage_readers SOURCES test_stage_readers.cpp LIBS isolayer_stage_readers)
+# The readers' executables link none of the algorithms behind the artefacts they read (nm).
+isolayer_test(test_link_graph SOURCES test_link_graph.cpp)
+add_dependencies(test_link_graph isolayer-path isolayer-post isolayer-verify)
 
 # Solids built by CGAL booleans, for the tests that need branches, feet and holes.
 add_library(isolayer_test_csg STATIC support/csg.cpp)
