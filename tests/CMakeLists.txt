@@ -22,7 +22,7 @@ endfunction()
 
 isolayer_test(test_artefacts SOURCES test_h5file.cpp test_params.cpp)
 isolayer_test(test_geodesics SOURCES test_heat_geodesics.cpp LIBS isolayer_field isolayer_meshio)
-isolayer_test(test_field SOURCES test_field.cpp LIBS isolayer_field_io isolayer_meshio)
+isolayer_test(test_field SOURCES test_field.cpp LIBS isolayer_field_io isolayer_field isolayer_meshio)
 isolayer_test(test_remeshing SOURCES test_remeshing.cpp LIBS isolayer_field isolayer_meshio)
 isolayer_test(test_mesh_validation SOURCES test_mesh_validation.cpp LIBS isolayer_meshio)
 isolayer_test(test_bad_inputs SOURCES test_bad_inputs.cpp LIBS isolayer_meshio nlohmann_json::nlohmann_json)
@@ -37,6 +37,9 @@ target_include_directories(isolayer_stage_readers PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(isolayer_stage_readers PUBLIC isolayer_field_io isolayer_contours_io isolayer_fill_io
   isolayer_harmonic_io isolayer_slice_io isolayer_path_io)
 isolayer_test(test_stage_readers SOURCES test_stage_readers.cpp LIBS isolayer_stage_readers)
+# The readers' executables link none of the algorithms behind the artefacts they read (nm).
+isolayer_test(test_link_graph SOURCES test_link_graph.cpp)
+add_dependencies(test_link_graph isolayer-path isolayer-post isolayer-verify)
 
 # Solids built by CGAL booleans, for the tests that need branches, feet and holes.
 add_library(isolayer_test_csg STATIC support/csg.cpp)
@@ -48,7 +51,7 @@ isolayer_test(test_flatten SOURCES test_flatten.cpp LIBS isolayer_fill)
 isolayer_test(test_segment_grid SOURCES test_segment_grid.cpp LIBS isolayer_fill)
 isolayer_test(test_delaunay_refinement SOURCES test_delaunay_refinement.cpp LIBS isolayer_fill)
 isolayer_test(test_fill_flatten SOURCES test_fill_flatten.cpp LIBS isolayer_contours isolayer_field isolayer_fill isolayer_harmonic isolayer_meshio CGAL::CGAL)
-isolayer_test(test_layers SOURCES test_layers.cpp LIBS isolayer_contours isolayer_field isolayer_fill_io isolayer_harmonic_io nlohmann_json::nlohmann_json)
+isolayer_test(test_layers SOURCES test_layers.cpp LIBS isolayer_contours isolayer_field isolayer_fill_io isolayer_harmonic isolayer_harmonic_io nlohmann_json::nlohmann_json)
 isolayer_test(test_printed_part SOURCES test_printed_part.cpp LIBS isolayer_printed_part isolayer_meshio)
 isolayer_test(test_slice SOURCES test_slice.cpp LIBS isolayer_slice_decomposition isolayer_meshio isolayer_test_csg nlohmann_json::nlohmann_json)
 isolayer_test(test_flat_levels SOURCES test_flat_levels.cpp LIBS isolayer_slice_decomposition)
@@ -56,7 +59,7 @@ isolayer_test(test_volume_field SOURCES test_volume_field.cpp LIBS isolayer_slic
 # The post stage, one file per module (the kinematics its machine G-code runs on included).
 isolayer_test(test_post SOURCES test_kinematics.cpp test_gstar_code.cpp test_travel.cpp test_travel_search.cpp
   test_machine_gcode.cpp test_printer_files.cpp test_run_summary.cpp LIBS isolayer_post_io isolayer_runner nlohmann_json::nlohmann_json)
-isolayer_test(test_path SOURCES test_path.cpp LIBS isolayer_path_io isolayer_printed_part)
+isolayer_test(test_path SOURCES test_path.cpp LIBS isolayer_path_io isolayer_path isolayer_printed_part)
 isolayer_test(test_clearance SOURCES test_clearance.cpp LIBS isolayer_path)
 isolayer_test(test_printed_beads SOURCES test_printed_beads.cpp LIBS isolayer_path)
 
