@@ -15,6 +15,7 @@
 #include "kinematics.h"
 #include "machine_gcode.h"
 #include "obstacles.h"
+#include "post_fixtures.h"
 #include "printhead.h"
 #include "shapes.h"
 #include "surface_trees.h"
@@ -265,11 +266,7 @@ TEST(Orientation, PostPrintsAStrokeOnTheSolutionStrokeSolutionGives) {
     path::Toolpath tp;
     tp.passes.emplace_back();
     tp.passes.front().strokes = {first, s};
-    TriangleMesh flat;
-    flat.V.resize(4, 3);
-    flat.V << -2, -2, 1, 14, -2, 1, 14, 8, 1, -2, 8, 1;
-    flat.F.resize(2, 3);
-    flat.F << 0, 1, 2, 0, 2, 3;
+    const TriangleMesh flat = test::rectangle(-2, 14, -2, 8, 1);
     post::TravelOptions o;
     o.table = m;
     const post::MovePlan plan = post::plan_moves(tp, {flat}, o);
@@ -316,11 +313,7 @@ TEST(Orientation, TravelsUnwindTheTableSoNoStrokeWrapsAtTheRotaryLimit) {
     s.clear_branches.assign(s.size(), 3);
     tp.passes.front().strokes.push_back(s);
   }
-  TriangleMesh flat;
-  flat.V.resize(4, 3);
-  flat.V << -20, -20, 1, 20, -20, 1, 20, 20, 1, -20, 20, 1;
-  flat.F.resize(2, 3);
-  flat.F << 0, 1, 2, 0, 2, 3;
+  const TriangleMesh flat = test::rectangle(-20, 20, -20, 20, 1);
   post::TravelOptions o;
   o.table = m;
   const post::MovePlan plan = post::plan_moves(tp, {flat}, o);
