@@ -162,6 +162,13 @@ Branch branch_of(const JointPose& j, const MachineOptions& m) {
   return m.tilt_direction * j.tilt >= 0 ? Branch::positive : Branch::negative;
 }
 
+std::vector<ToolPose> tool_poses(const std::vector<Eigen::Vector3d>& tips, const std::vector<Eigen::Vector3d>& axes) {
+  std::vector<ToolPose> poses;
+  poses.reserve(tips.size());
+  for (std::size_t i = 0; i < tips.size(); ++i) poses.push_back({tips[i], axes[i].normalized()});
+  return poses;
+}
+
 JointPose turned(const JointPose& previous, int turns) {
   JointPose j = previous;
   j.rotary += turns * kTwoPi;

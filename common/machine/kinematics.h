@@ -99,6 +99,9 @@ struct InverseResult {
 InverseResult inverse_kinematics(const ToolPose& pose, const std::optional<JointPose>& previous,
                                  const MachineOptions& machine, Branch branch = Branch::nearest);
 
+// The poses of a stroke or route: tip i with axis i made unit.
+std::vector<ToolPose> tool_poses(const std::vector<Eigen::Vector3d>& tips, const std::vector<Eigen::Vector3d>& axes);
+
 // `previous` with the rotary axis `turns` whole turns further (the same pose of the table):
 // inverse_kinematics from it unwraps the rotary angle near there, so that the motion to the
 // next pose makes those turns on the way (unwinding the table away from its rotary limit).

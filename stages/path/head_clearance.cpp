@@ -91,9 +91,7 @@ HeadClearance::StrokeMotion HeadClearance::motion(const std::vector<Vec3>& tips,
                                                   const std::vector<machine::Branch>& solutions) const {
   StrokeMotion m;
   if (table_ && solutions.size() == tips.size()) {
-    std::vector<machine::ToolPose> poses;
-    for (std::size_t i = 0; i < tips.size(); ++i) poses.push_back({tips[i], axes[i].normalized()});
-    machine::TableMotion t = machine::table_motion(poses, std::nullopt, *table_, solutions);
+    machine::TableMotion t = machine::table_motion(machine::tool_poses(tips, axes), std::nullopt, *table_, solutions);
     if (!t.failed) {
       m.poses = std::move(t.poses);
       m.joints = std::move(t.joints);

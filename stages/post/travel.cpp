@@ -189,12 +189,9 @@ class Planner {
   // there. Empty (all nearest) where no table is known or the path stage did not check.
   std::vector<machine::Branch> stroke_branches(const path::Stroke& s) {
     if (!o_.table || table_lost_ || s.clear_branches.empty()) return {};
+    const std::vector<machine::ToolPose> poses = machine::tool_poses(s.positions, s.axes);
     std::vector<Vec3> axes;
-    std::vector<machine::ToolPose> poses;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      axes.push_back(s.axes[i].normalized());
-      poses.push_back({s.positions[i], axes.back()});
-    }
+    for (const machine::ToolPose& p : poses) axes.push_back(p.axis);
     std::size_t f = 0;
     while (f < axes.size() && machine::singular_axis(axes[f], *o_.table)) ++f;
     if (f == axes.size()) return {};  // held throughout
@@ -227,9 +224,7 @@ class Planner {
   // within the rotary limits without a turn of the table mid-stroke.
   int stroke_turns(const path::Stroke& s, const std::vector<machine::Branch>& branches) const {
     if (!o_.table || table_lost_) return 0;
-    std::vector<machine::ToolPose> poses;
-    for (std::size_t i = 0; i < s.size(); ++i) poses.push_back({s.positions[i], s.axes[i].normalized()});
-    return machine::unwinding_turns(poses, joints_, *o_.table, branches);
+    return machine::unwinding_turns(machine::tool_poses(s.positions, s.axes), joints_, *o_.table, branches);
   }
 
   void set_retracted(bool r) {
