@@ -373,6 +373,7 @@ OptionsTable<slice::DecompositionOptions> slice_table() {
               {"slice.layers",
                [](const O& o) { return std::string(o.method == slice::LayerMethod::Volume ? "volume" : "surface"); }},
               {"slice.volume_voxel_mm", [](const O& o) { return ParamValue(o.volume.voxel); }},
+              {"slice.volume_rise", [](const O& o) { return ParamValue(o.volume.rise); }},
               {"slice.thickness_queries", [](const O& o) { return std::string(o.grid.use_grid ? "grid" : "trees"); }},
               {"process.tau_min_mm", [](const O& o) { return ParamValue(o.tau_min); }},
               {"process.tau_min_mm", [](const O& o) { return ParamValue(o.grid.voxel_size / 2); }},

@@ -138,6 +138,52 @@ TEST(VolumeField, InAZigZagPrismItMatchesTheExactGeodesicWithinAVoxel) {
   }
 }
 
+// A portal: two pillars x in [0, 6] and [34, 40] up from the base, a beam z in [24, 30]
+// across. The fronts climb both pillars, turn the reflex edges (6, 24) and (34, 24) and meet
+// head-on in the beam's middle, x = 20, where the level sets of the plain distance face each
+// other (their normals nearly horizontal, opposed): no head fits between them. With the rise
+// λ the field is that distance plus λ z exactly, and the levels meet in a valley: each side's
+// normal is the unit vector from its edge plus λ up, about atan(1 / λ) from vertical.
+TEST(VolumeField, WithARiseFrontsMeetingHeadOnMeetInAValley) {
+  const TriangleMesh part = test::mesh_union(test::mesh_union(test::box(0, 0, 0, 6, 8, 30), test::box(34, 0, 0, 40, 8, 30)),
+                                             test::box(0, 0, 24, 40, 8, 30));
+  const double h = 0.25, rise = 0.9;
+  const auto from_edge = [](const Eigen::Vector3d& p) {  // the side's edge, in the x-z plane
+    return Eigen::Vector2d(p.x() - (p.x() < 20 ? 6.0 : 34.0), p.z() - 24);
+  };
+  const auto distance = [&](const Eigen::Vector3d& p) {
+    if ((p.x() <= 6 + 1e-6 || p.x() >= 34 - 1e-6) || p.z() <= 24) return p.z();
+    return 24 + from_edge(p).norm();
+  };
+  slice::VolumeFieldOptions o{h, 3};
+  o.rise = rise;
+  const auto g = slice::solve_volume_field(part, 0.0, o);
+  EXPECT_EQ(g.unreached_nodes, 0u);
+  EXPECT_LT(max_error(g, [&](const Eigen::Vector3d& p) { return distance(p) + rise * p.z(); }, 0.0), h);
+  // The level through the beam's middle at mid-height.
+  const double t = distance({20, 4, 27}) + rise * 27;
+  const slice::LevelCubes cubes(g);
+  const TriangleMesh level = slice::clipped_level_set(cubes, t);
+  const Points3 n = face_normals(level);
+  int near_crease[2] = {0, 0};
+  for (Eigen::Index f = 0; f < level.F.rows(); ++f) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) c += level.V.row(level.F(f, k)).transpose() / 3;
+    const double off = c.x() - 20;
+    if (std::abs(off) < 1 || std::abs(off) > 4 || c.z() < 25 || c.z() > 29) continue;
+    const Eigen::Vector2d e = from_edge(c).normalized();
+    const Eigen::Vector3d exact = Eigen::Vector3d(e.x(), 0, e.y() + rise).normalized();
+    EXPECT_LT(std::acos(std::min(1.0, n.row(f).dot(exact))), 5 * std::numbers::pi / 180) << c.transpose();
+    // Within 50° of vertical (the plain distance's normals lie about 78° from it), and
+    // leaning towards the crease from both sides: a valley.
+    EXPECT_GT(n(f, 2), std::cos(50 * std::numbers::pi / 180)) << c.transpose();
+    EXPECT_GT(-off * n(f, 0), 0) << c.transpose();
+    ++near_crease[off > 0];
+  }
+  EXPECT_GT(near_crease[0], 20);
+  EXPECT_GT(near_crease[1], 20);
+}
+
 TEST(VolumeField, DecompositionOfACylinderIsEvenLayersAtTheInterval) {
   const test::VolumeLayers v = test::volume_layers(test::cylinder(8, 10, 64, 20));
   const slice::Decomposition& d = v.layers;

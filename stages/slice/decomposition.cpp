@@ -453,7 +453,9 @@ Decomposition decompose_volume(const field::FieldResult& field, const harmonic::
   while (last - delta >= o.tau_min) {
     // Eq. 10 with |∇u| = 1: the gap to the next stop in round(gap / τ0) equal intervals.
     const double stop = *std::find_if(stops.begin(), stops.end(), [&](double s) { return s - delta >= o.tau_min; });
-    double interval = (stop - delta) / std::max(1.0, std::round((stop - delta) / o.choice.target_thickness));
+    // With the rise λ (volume_field.h) a front moving sideways is Δ / sqrt(1 + λ²) thick.
+    const double step = o.choice.target_thickness * std::sqrt(1 + o.volume.rise * o.volume.rise);
+    double interval = (stop - delta) / std::max(1.0, std::round((stop - delta) / step));
     LevelRecord record;
     std::vector<LayerPatch> patches;
     bool gave_up = false;

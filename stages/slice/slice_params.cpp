@@ -21,6 +21,9 @@ std::vector<ParamSpec> param_specs() {
                    "level sets of the geodesic distance from the base inside the solid (an eikonal solve on a voxel grid)"),
       optional_number_param("volume_voxel_mm", 0.0, 10.0, "mm",
                             "voxel of the volume field (slice.layers = \"volume\"; default: process.tau_min_mm)", true),
+      number_param("volume_rise", 0.0, 0.0, 0.95, "",
+                   "λ: the volume field plus λ times the height, so that fronts meeting head-on (a ring's top) meet "
+                   "in a valley opening upwards at atan λ from vertical, where the head fits (slice.layers = \"volume\")"),
       choice_param("thickness_queries", "trees", {"trees", "grid"},
                    "what answers the thickness queries: the per-surface AABB trees alone, or the OpenVDB grid with "
                    "closest-triangle indices first (trees beyond its band); both exact, the trees about 2.5 times faster"),
@@ -44,6 +47,7 @@ DecompositionOptions options_from(const Params& p, const Params& process, const 
   o.grid.use_grid = p.choice("thickness_queries") == "grid";
   o.method = p.choice("layers") == "volume" ? LayerMethod::Volume : LayerMethod::Surface;
   o.volume.voxel = p.optional_number("volume_voxel_mm").value_or(o.tau_min);
+  o.volume.rise = p.number("volume_rise");
   if (!(o.volume.voxel > 0)) throw InputError("slice.volume_voxel_mm must be positive (or \"none\")");
   if (!(o.grid.voxel_size > 0) || !(o.grid.band > 2 * o.grid.voxel_size))
     throw InputError("slice.voxel_mm must be positive and slice.band_mm more than two voxels");

@@ -355,6 +355,12 @@ VolumeField solve_volume_field(const TriangleMesh& part, double base_z, const Vo
   }
   for (std::size_t v = 0; v < n; ++v) g.unreached_nodes += inside[v] && !known[v];
   extend_outside(g, float(o.outside_band * g.h));
+  if (o.rise != 0)
+    for (std::int64_t k = 0; k < g.nz; ++k)
+      for (std::int64_t j = 0; j < g.ny; ++j)
+        for (std::int64_t i = 0; i < g.nx; ++i)
+          if (float& u = g.u[std::size_t(g.index(i, j, k))]; std::isfinite(u))
+            u = float(double(u) + o.rise * (g.position(i, j, k).z() - base_z));
   return g;
 }
 

@@ -28,6 +28,10 @@ struct VolumeFieldOptions {
   double voxel = process_defaults::tau_min_mm;
   int outside_band = 3;  // voxels: how far the field is extended outside the part
   bool second_order = true;  // the second-order update where two upwind nodes are known (else first order only)
+  // λ, dimensionless, 0 <= λ < 1: the field returned is u + λ (z - base_z), so that where two
+  // fronts meet head-on (a ring's top) their levels meet in a valley opening upwards at atan λ
+  // from vertical instead of face to face; |∇| then lies in [1 - λ, 1 + λ].
+  double rise = 0;
 };
 
 // Values on a regular grid of nodes, node (i, j, k) at origin + h (i, j, k).
