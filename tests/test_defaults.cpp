@@ -379,6 +379,7 @@ OptionsTable<slice::DecompositionOptions> slice_table() {
               {"process.tau_min_mm", [](const O& o) { return ParamValue(o.grid.voxel_size / 2); }},
               {"process.tau_min_mm", [](const O& o) { return ParamValue(o.volume.voxel); }},
               {"process.tau_max_mm", [](const O& o) { return ParamValue(o.tau_max); }},
+              {"process.step_over_mm", [](const O& o) { return ParamValue(o.bead_width); }},
               {"process.tau0_mm", [](const O& o) { return ParamValue(o.choice.target_thickness); }},
               {"process.tau0_mm", [](const O& o) { return ParamValue(o.grid.band / 4); }},
               {"contours.tolerance", [](const O& o) { return ParamValue(o.choice.tolerance); }},

@@ -62,14 +62,17 @@ TEST(FlatLevels, VolumeLayersEndOnAStepInsteadOfLosingTheSlabBelowIt) {
   const slice::Decomposition& d = v.layers;
   const slice::DecompositionOptions& o = v.options;
   EXPECT_EQ(d.flat_levels, 1u);
+  // Straight up the field grows 1 + λ per mm (the rise, volume_field.h): levels are that many
+  // times their thickness apart.
+  const double per_mm = 1 + o.volume.rise;
   for (const auto& l : d.levels) {
-    EXPECT_GE(l.interval, o.tau_min);
-    EXPECT_LE(l.interval, o.tau_max);
+    EXPECT_GE(l.interval / per_mm, o.tau_min);
+    EXPECT_LE(l.interval / per_mm, o.tau_max);
   }
   // One level lies on the step, a hair below it, reaching out to the disc's rim.
   bool on_step = false;
   for (const auto& p : d.patches)
-    if (std::abs(p.delta - step) < 0.05) {
+    if (std::abs(p.delta / per_mm - step) < 0.05) {
       on_step = true;
       // (the rim 0.1-0.2 mm short: the trilinear signed distance rounds the sharp edge; a level
       // just above the step kept only the column, 28 mm²)

@@ -36,6 +36,13 @@ double max_error(const slice::VolumeField& g, const std::function<double(const E
   return worst;
 }
 
+// The plain geodesic distance (no rise, volume_field.h), voxel h, band in voxels.
+slice::VolumeFieldOptions distance_only(double h, int band) {
+  slice::VolumeFieldOptions o{h, band};
+  o.rise = 0;
+  return o;
+}
+
 // A solid sphere of radius R about (0, 0, c), cut flat at z = 0 (c < R).
 TriangleMesh cut_sphere(double R, double c, int segments) {
   const double a = std::sqrt(R * R - c * c), t0 = std::atan2(-c, a);
@@ -51,7 +58,7 @@ TriangleMesh cut_sphere(double R, double c, int segments) {
 
 TEST(VolumeField, InACylinderItIsTheHeight) {
   const TriangleMesh part = test::cylinder(8, 20, 96, 20);
-  const auto g = slice::solve_volume_field(part, 0.0, {0.4, 3});
+  const auto g = slice::solve_volume_field(part, 0.0, distance_only(0.4, 3));
   EXPECT_GT(g.inside_nodes, 10000u);
   EXPECT_EQ(g.unreached_nodes, 0u);
   // A plane front along the grid: the first-order update is exact.
@@ -76,7 +83,7 @@ TEST(VolumeField, InASphereCutFlatItIsTheDistanceToTheBaseDisc) {
   // centre as the disc shrinks), as far as the inside reaches.
   const double R = 10, c = 4, a = std::sqrt(R * R - c * c), h = 0.3;
   const auto exact = [&](const Eigen::Vector3d& p) { return std::hypot(p.z(), std::max(0.0, std::hypot(p.x(), p.y()) - a)); };
-  const double error = max_error(slice::solve_volume_field(cut_sphere(R, c, 48), 0.0, {h, 3}), exact, 0.0);
+  const double error = max_error(slice::solve_volume_field(cut_sphere(R, c, 48), 0.0, distance_only(h, 3)), exact, 0.0);
   // Measured: 0.25 mm (0.8 voxels) with the second-order update, 0.40 mm (1.3 voxels) with
   // the first-order one, round the base disc's rim.
   EXPECT_LT(error, h);
@@ -88,7 +95,7 @@ TEST(VolumeField, InAnLShapedPrismItTurnsTheCornerWithinAVoxel) {
   // the shortest path runs up the leg's wall to the edge, then straight: 20 + |p - edge|.
   const TriangleMesh part = test::mesh_union(test::box(0, 0, 0, 10, 10, 30), test::box(5, 0, 20, 30, 10, 30));
   const double h = 0.25;
-  const auto g = slice::solve_volume_field(part, 0.0, {h, 3});
+  const auto g = slice::solve_volume_field(part, 0.0, distance_only(h, 3));
   auto exact = [](const Eigen::Vector3d& p) {
     return p.x() <= 10 ? p.z() : 20 + std::hypot(p.x() - 10, p.z() - 20);
   };
@@ -130,7 +137,7 @@ TEST(VolumeField, InAZigZagPrismItMatchesTheExactGeodesicWithinAVoxel) {
     return 20 + std::sqrt(200.0) + std::hypot(x - 20, z - 30);
   };
   for (const double h : {0.25, 0.4}) {
-    const auto g = slice::solve_volume_field(part, 0.0, {h, 3});
+    const auto g = slice::solve_volume_field(part, 0.0, distance_only(h, 3));
     EXPECT_EQ(g.unreached_nodes, 0u);
     // Measured: 0.048 mm at h = 0.25, 0.078 mm at h = 0.4 (the first-order update: 0.60 and
     // 0.86 mm, over two voxels, round the second edge).
@@ -191,8 +198,12 @@ TEST(VolumeField, DecompositionOfACylinderIsEvenLayersAtTheInterval) {
   ASSERT_EQ(d.levels.size(), 20u);  // 10 mm in τ0 = 0.5 steps
   EXPECT_EQ(d.intersections, 0u);
   for (const auto& l : d.levels) EXPECT_EQ(l.rectifications, 0);
-  // The last level lies a hair (0.015 mm) below the top, and the 20 levels evenly up to it.
-  const double interval = d.levels.back().delta / 20;
+  // The last level lies a hair (0.015 mm) below the top, and the 20 levels evenly up to it:
+  // the field rises 1 + λ per mm here (the rise, volume_field.h), and its step is τ0 (1 + λ),
+  // so that the layers are τ0 thick whatever the rise.
+  const double rise = v.options.volume.rise;
+  EXPECT_NEAR(d.levels.back().delta / 20, 0.5 * (1 + rise), 1e-3);
+  const double interval = d.levels.back().delta / 20 / (1 + rise);
   EXPECT_NEAR(interval, 0.5, 1e-3);
   for (const auto& p : d.patches) {
     // Flat, oriented up, evenly thick, out to the wall. The
@@ -214,7 +225,7 @@ TEST(VolumeField, OneAndTwoThreadsGiveTheSameFieldAndLayers) {
   const TriangleMesh part = test::mesh_union(test::box(0, 0, 0, 10, 10, 30), test::box(5, 0, 20, 30, 10, 30));
   const auto solve = [&](int threads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-    const auto g = slice::solve_volume_field(part, 0.0, {0.25, 3});
+    const auto g = slice::solve_volume_field(part, 0.0, slice::VolumeFieldOptions{0.25, 3});
     const slice::LevelCubes cubes(g);
     return std::make_pair(g.u, slice::clipped_level_set(cubes, 25));
   };
@@ -231,7 +242,7 @@ TEST(VolumeField, OneAndTwoThreadsGiveTheSameFieldAndLayers) {
 // rounding: a box whose faces run through grid nodes has exactly the nodes in [0, 10]² per
 // row inside (OpenVDB's own sign flood was replaced by ray winding with exact predicates).
 TEST(VolumeField, NodesOnTheFacesOfABoxAreInsideAndNoOthers) {
-  const auto g = slice::solve_volume_field(test::box(0, 0, 0, 10, 10, 10), 0.0, {0.5, 3});
+  const auto g = slice::solve_volume_field(test::box(0, 0, 0, 10, 10, 10), 0.0, distance_only(0.5, 3));
   // x, y: 21 nodes from 0 to 10; z: 0.25, 0.75, ... 9.75.
   EXPECT_EQ(g.inside_nodes, 21u * 21u * 20u);
   EXPECT_EQ(g.seed_nodes, 21u * 21u);
@@ -243,7 +254,7 @@ TEST(VolumeField, ASlotTwoVoxelsWideIsOutsideAndSplitsTheLayers) {
   const double h = 0.3;
   const TriangleMesh part = test::mesh_difference(test::box(-10, -5, 0, 10, 5, 10), test::box(2, -6, 3, 2.6, 6, 11));
   const harmonic::SolidClipper solid(part);
-  const auto g = slice::solve_volume_field(part, 0.0, {h, 7});
+  const auto g = slice::solve_volume_field(part, 0.0, distance_only(h, 7));
   EXPECT_GT(g.sample_sdf({2.3, 0, 6}), 0.2);
   EXPECT_GT(g.sample_sdf({2.15, 0, 6}), 0.1);
   const slice::LevelCubes cubes(g, 3), voxels(g, 1);
@@ -277,6 +288,33 @@ TEST(VolumeLayers, RemeshingKeepsTheCornersOfANarrowStrip) {
   EXPECT_NEAR(face_areas(r).sum(), 0.8 * 24, 1e-6);
 }
 
+// A pin 0.16 mm square and 3 mm tall on a block, between the 0.3 mm voxel's nodes: the field
+// does not reach it, no bead (1 mm) could lay it, and the decomposition plans the block and
+// names the pin (too_thin) instead of refusing the part; with beads narrower than a voxel's
+// diagonal (0.4 mm) it refuses, naming the pin's vertex.
+TEST(VolumeLayers, AFeatureThinnerThanAVoxelAndABeadIsNamedNotPrinted) {
+  const TriangleMesh part = test::mesh_union(test::box(0, 0, 0, 10, 10, 5), test::box(4.92, 4.92, 4, 5.08, 5.08, 8));
+  field::FieldOptions fo;
+  fo.remesh = field::RemeshMode::Never;
+  const auto f = field::compute_field(part, fo, "test");
+  const harmonic::SolidClipper solid(f.mesh);
+  slice::DecompositionOptions o;
+  o.method = slice::LayerMethod::Volume;
+  o.volume.voxel = 0.3;
+  const auto d = slice::decompose(f, solid, o);
+  EXPECT_GT(d.too_thin.vertices, 0u);
+  EXPECT_NEAR(d.too_thin.max_distance, 3, 0.3);  // the pin's top, 3 mm above the block's top level
+  EXPECT_NEAR(d.too_thin.worst.z(), 8, 1e-9);
+  EXPECT_NEAR(d.volume.top, 5 * (1 + o.volume.rise), 0.3 * (1 + o.volume.rise));  // the block's top
+  o.bead_width = 0.4;
+  try {
+    slice::decompose(f, solid, o);
+    FAIL() << "a feature a 0.4 mm bead could lay was not printed and not refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("thinner than its 0.300000 mm voxel"), std::string::npos) << e.what();
+  }
+}
+
 // The volume layers of thin features stay inside the part and reach its ends: walls 0.8, 1.2
 // and 2 mm thick, a fin leaning 30°, a 1 mm cap on a post (tests/data/remesh/thin_features.scad).
 TEST(VolumeLayers, ThinWallsFinsAndACapStayInsideThePart) {
@@ -291,7 +329,7 @@ TEST(VolumeLayers, ThinWallsFinsAndACapStayInsideThePart) {
   // Measured: 0.000 mm (before: the 0.8 mm wall's layers up to 0.4 mm outside on fin.off).
   EXPECT_LE(d.outside.max, o.outside_tolerance) << d.outside.worst.transpose();
   EXPECT_EQ(d.outside.beyond_tolerance, 0u);
-  EXPECT_LT(d.volume.top, 15 + o.volume.voxel);
+  EXPECT_LT(d.volume.top, (15 + o.volume.voxel) * (1 + o.volume.rise));  // the field rises 1 + λ per mm straight up
   // Every level of the walls (z 4 to 14) reaches the walls' ends, x = ±15, on each wall.
   for (const double wall_y : {-12.0, -8.0, -4.0}) {
     int levels = 0;

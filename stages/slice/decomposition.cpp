@@ -168,17 +168,23 @@ double median_thickness(const std::vector<LayerPatch>& patches) {
 }
 
 // Sub-layer passes (Fig. 18) and HT ratios (Eq. 1) once a level is final. `layer_thickness`
-// is the layer's nominal thickness τ: Eq. 10's mean for curved layers, the spacing for planar.
-void finish(std::vector<LayerPatch>& patches, int order, double tau_max, double layer_thickness) {
-  for (auto& p : patches) {
+// is the layer's nominal thickness τ: Eq. 10's mean for curved layers, the spacing for planar;
+// where `per_unit` is given (volume layers with a rise), each vertex's own τ is
+// layer_thickness · per_unit[patch](vertex): the interval over the field's |∇| there, what the
+// layer is thick at that point were it not overhanging (Eq. 1 measures the overhang).
+void finish(std::vector<LayerPatch>& patches, int order, double tau_max, double layer_thickness,
+            const std::vector<Eigen::VectorXd>* per_unit = nullptr) {
+  for (std::size_t i = 0; i < patches.size(); ++i) {
+    LayerPatch& p = patches[i];
     p.order = order;
     p.passes.resize(static_cast<std::size_t>(p.mesh.V.rows()));
     for (Eigen::Index v = 0; v < p.mesh.V.rows(); ++v)
       p.passes[static_cast<std::size_t>(v)] = p.thickness(v) > tau_max ? static_cast<int>(std::ceil(p.thickness(v) / tau_max)) : 1;
-    const double mean = layer_thickness;
     std::vector<double> ht;
-    for (Eigen::Index v = 0; v < p.mesh.V.rows(); ++v)
+    for (Eigen::Index v = 0; v < p.mesh.V.rows(); ++v) {
+      const double mean = per_unit ? layer_thickness * (*per_unit)[i](v) : layer_thickness;
       if (p.on_boundary[static_cast<std::size_t>(v)] && mean > 0) ht.push_back(std::max(0.0, p.thickness(v)) / mean);
+    }
     p.ht = Eigen::Map<Eigen::VectorXd>(ht.data(), static_cast<Eigen::Index>(ht.size()));
   }
 }
@@ -266,9 +272,12 @@ class SpeculativeBuilds {
 // would be left out.
 // `hint`, where given, says why of the farthest vertex (appended to the message).
 // @throw InputError naming the level, the farthest such vertex and its distance.
+// `too_thin` (volume layers): which vertices lie in a feature no bead can lay; those far from
+// everything printed are counted in `thin` instead of stopping the decomposition.
 void check_nothing_left(const field::FieldResult& field, const Eigen::VectorXd& level, const PrintedPart& printed,
                         double delta, double tolerance, const std::string& why,
-                        const std::function<std::string(Eigen::Index)>& hint = {}) {
+                        const std::function<std::string(Eigen::Index)>& hint = {},
+                        const std::function<bool(Eigen::Index)>& too_thin = {}, Decomposition::TooThin* thin = nullptr) {
   std::vector<Eigen::Index> above;
   for (Eigen::Index v = 0; v < field.mesh.V.rows(); ++v)
     if (level(v) > delta) above.push_back(v);
@@ -276,6 +285,13 @@ void check_nothing_left(const field::FieldResult& field, const Eigen::VectorXd& 
   tbb::parallel_for(std::size_t{0}, above.size(), [&](std::size_t i) {
     distance[i] = std::abs(printed.exact_distance(field.mesh.V.row(above[i]).transpose()).distance);
   });
+  if (too_thin && thin)
+    for (std::size_t i = 0; i < above.size(); ++i) {  // in order: deterministic
+      if (!(distance[i] > tolerance) || !too_thin(above[i])) continue;
+      ++thin->vertices;
+      if (distance[i] > thin->max_distance) thin->max_distance = distance[i], thin->worst = field.mesh.V.row(above[i]).transpose();
+      distance[i] = 0;
+    }
   const auto far = std::max_element(distance.begin(), distance.end());  // the first of equals: deterministic
   if (far == distance.end() || *far <= tolerance) return;
   const Eigen::Index v = above[static_cast<std::size_t>(far - distance.begin())];
@@ -341,8 +357,8 @@ void cut_away(std::vector<LayerPatch>& patches, LevelRecord& record, double leve
 
 // Appends a final level: sub-layer passes and HT, the layers join the printed part.
 void accept(Decomposition& d, PrintedPart& printed, LevelRecord record, std::vector<LayerPatch>& patches,
-            double layer_thickness, double tau_max) {
-  finish(patches, static_cast<int>(d.levels.size()), tau_max, layer_thickness);
+            double layer_thickness, double tau_max, const std::vector<Eigen::VectorXd>* per_unit = nullptr) {
+  finish(patches, static_cast<int>(d.levels.size()), tau_max, layer_thickness, per_unit);
   for (auto& p : patches) {
     if (p.thickness.size() && p.thickness.minCoeff() < 0) ++d.intersections;
     printed.add_surface(p.mesh, growth_normals(p));
@@ -415,8 +431,35 @@ std::vector<LayerPatch> volume_level(const LevelCubes& cubes, const LevelCubes& 
   return out;
 }
 
+// A level's thickness per unit of the field at each vertex, 1 / |∇u| (volume_field.h): with a
+// rise the field's |∇| varies, and an interval Δ makes the layer Δ / |∇u| thick there.
+std::vector<Eigen::VectorXd> thickness_per_unit(const VolumeField& vf, const std::vector<LayerPatch>& patches, double rise) {
+  std::vector<Eigen::VectorXd> out;
+  for (const auto& p : patches) {
+    Eigen::VectorXd& inverse = out.emplace_back(p.mesh.V.rows());
+    tbb::parallel_for(Eigen::Index{0}, p.mesh.V.rows(), [&](Eigen::Index v) {
+      const auto g = vf.gradient(p.mesh.V.row(v).transpose());
+      // |∇u + λ e_z| >= 1 - λ where the field is smooth; less only across a crease, where the
+      // differences straddle two fronts: bounded there, so that a crease vertex counts as a
+      // falling one and not as a hole in the field.
+      inverse(v) = 1 / std::max(g ? g->norm() : 1 + rise, 1 - rise);
+    });
+  }
+  return out;
+}
+
+// Eq. 10's mean of the above over a level's vertices (in order: deterministic).
+double mean_of(const std::vector<Eigen::VectorXd>& per_unit) {
+  double sum = 0;
+  Eigen::Index n = 0;
+  for (const auto& x : per_unit) sum += x.sum(), n += x.size();
+  return n ? sum / double(n) : 1;
+}
+
 // Section 2.3's decomposition on the volume field's levels. |∇u| = 1 makes Eq. 10 exact:
-// levels Δ = u_top / round(u_top / τ0) apart are Δ thick; Eq. 11 still rectifies a level thinner
+// levels Δ = u_top / round(u_top / τ0) apart are Δ thick (with the rise λ, volume_field.h, the
+// step is τ0 (1 + λ): τ0 thick where the front rises, τ0 (1 + λ) / sqrt(1 + λ²) where it runs
+// sideways, τ0 (1 + λ) / (1 - λ) falling, left to sub-layer passes); Eq. 11 still rectifies a level thinner
 // than τ_l somewhere (where fronts meet, or near the part's surface, where the first-order
 // field is least accurate), and what it cannot rectify is cut away as on surface layers.
 Decomposition decompose_volume(const field::FieldResult& field, const harmonic::SolidClipper& solid,
@@ -437,7 +480,7 @@ Decomposition decompose_volume(const field::FieldResult& field, const harmonic::
   double top = cubes.max_inside();
   for (Eigen::Index v = 0; v < at_vertex.size(); ++v)
     if (std::isfinite(at_vertex(v))) top = std::max(top, at_vertex(v));
-  d.volume = {vf.h, top, vf.inside_nodes, vf.seed_nodes, vf.unreached_nodes};
+  d.volume = {vf.h, top, vo.rise, vf.inside_nodes, vf.seed_nodes, vf.unreached_nodes};
   // The last level lies a hair below the top, and so does a level on each flat face (flat_levels.h),
   // so that a flat top's level set is not cut away with the part's surface.
   const double hair = 0.05 * vf.h;
@@ -450,11 +493,13 @@ Decomposition decompose_volume(const field::FieldResult& field, const harmonic::
   add_base(printed, field);
   Progress progress("volume layers", static_cast<long>(top * 1000));
   double delta = 0;
+  double per_unit = 1 / (1 + vo.rise);  // over the base, where every front rises
   while (last - delta >= o.tau_min) {
     // Eq. 10 with |∇u| = 1: the gap to the next stop in round(gap / τ0) equal intervals.
     const double stop = *std::find_if(stops.begin(), stops.end(), [&](double s) { return s - delta >= o.tau_min; });
-    // With the rise λ (volume_field.h) a front moving sideways is Δ / sqrt(1 + λ²) thick.
-    const double step = o.choice.target_thickness * std::sqrt(1 + o.volume.rise * o.volume.rise);
+    // Eq. 10: the step that makes the level below τ0 thick on average, were it moved up whole
+    // (τ0 itself with no rise; τ0 (1 + λ) over a level that rises everywhere).
+    const double step = o.choice.target_thickness / per_unit;
     double interval = (stop - delta) / std::max(1.0, std::round((stop - delta) / step));
     LevelRecord record;
     std::vector<LayerPatch> patches;
@@ -488,7 +533,13 @@ Decomposition decompose_volume(const field::FieldResult& field, const harmonic::
     record.delta = delta + interval;
     record.interval = interval;
     delta += interval;
-    accept(d, printed, record, patches, interval, o.tau_max);
+    if (vo.rise == 0) {  // |∇u| = 1: the layer is the interval thick
+      accept(d, printed, record, patches, interval, o.tau_max);
+    } else {
+      const std::vector<Eigen::VectorXd> at_vertex_per_unit = thickness_per_unit(vf, patches, vo.rise);
+      per_unit = mean_of(at_vertex_per_unit);
+      accept(d, printed, record, patches, interval, o.tau_max, &at_vertex_per_unit);
+    }
     progress.update(static_cast<long>(delta * 1000));
   }
   // A vertex the field does not reach lies in a feature thinner than a voxel (the cow's horn
@@ -500,7 +551,11 @@ Decomposition decompose_volume(const field::FieldResult& field, const harmonic::
                        return std::string(": the volume field does not reach that vertex, whose feature is thinner than its ") +
                               std::to_string(vf.h) + " mm voxel there (no interior voxel node beside it); choose a smaller " +
                               "slice.volume_voxel_mm (" + std::to_string(0.5 * vf.h) + " or less), or thicken the feature";
-                     });
+                     },
+                     // No interior node among a vertex's grid corners: the feature there is
+                     // thinner than a voxel's diagonal; narrower than a bead too, no bead lays it.
+                     [&](Eigen::Index v) { return !std::isfinite(at_vertex(v)) && std::sqrt(3.0) * vf.h < o.bead_width; },
+                     &d.too_thin);
   return d;
 }
 // Decomposition::outside of the final layers (parallel over vertices, reduced in order).

@@ -27,6 +27,7 @@ struct DecompositionOptions {
   fill::FillOptions fill;
   double tau_min = process_defaults::tau_min_mm;  // τ_l, mm
   double tau_max = process_defaults::tau_max_mm;  // τ_u, mm: thicker than this needs sub-layer passes (Fig. 18)
+  double bead_width = process_defaults::step_over_mm;  // s_d, mm: a feature narrower than a voxel of this is below the bead
   int max_rectifications = 6;
   double outside_tolerance = 0.1;  // mm: layer vertices farther outside the part are clipped
   // Largest share of a layer patch's area that may be cut away (under printed material, or

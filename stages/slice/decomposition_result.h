@@ -65,12 +65,21 @@ struct Decomposition {
   } outside;
   LayerMethod method = LayerMethod::Surface;
   // LayerMethod::Volume: the grid of the volume field (voxel in mm, nodes inside the part,
-  // seeds at the base, interior nodes not reached) and the field's top (mm).
+  // seeds at the base, interior nodes not reached), the field's top (mm) and its rise λ
+  // (volume_field.h, dimensionless).
   struct VolumeGrid {
-    double voxel = 0, top = 0;
+    double voxel = 0, top = 0, rise = 0;
     std::size_t inside_nodes = 0, seed_nodes = 0, unreached_nodes = 0;
   } volume;
   std::size_t flat_levels = 0;  // LayerMethod::Volume: levels placed on flat faces of the part (flat_levels.h)
+  // LayerMethod::Volume: the part's vertices left more than τ_u from everything printed because
+  // they lie in a feature thinner than the volume field's voxel, itself narrower than a bead
+  // (a horn's tip): no bead can lay them. Counted, the farthest named, said as a warning.
+  struct TooThin {
+    std::size_t vertices = 0;
+    double max_distance = 0;  // mm from everything printed
+    Eigen::Vector3d worst = Eigen::Vector3d::Zero();
+  } too_thin;
 };
 
 }  // namespace isolayer::slice

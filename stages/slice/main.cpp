@@ -9,6 +9,7 @@
 #include "fill_params.h"
 #include "harmonic_params.h"
 #include "log.h"
+#include "point_text.h"
 #include "slice_io.h"
 #include "slice_params.h"
 #include "stage_cli.h"
@@ -29,6 +30,11 @@ void run(const StageContext& ctx) {
       throw InputError(ctx.inputs.at(0).string() + ": " + e.what());
     }
   }();
+  if (curved.too_thin.vertices)
+    log_line("warning: " + std::to_string(curved.too_thin.vertices) + " vertices of the part lie in features thinner than the " +
+             "volume field's voxel and narrower than a bead, and are not printed: up to " +
+             std::to_string(curved.too_thin.max_distance) + " mm from everything printed, at " + point_text(curved.too_thin.worst) +
+             " (a smaller slice.volume_voxel_mm reaches thinner features; the verifier judges what is missing)");
   slice::Decomposition planar;
   if (ctx.params.boolean("planar_baseline") && !curved.levels.empty()) {
     slice::DecompositionOptions p = o;

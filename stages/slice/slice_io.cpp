@@ -55,9 +55,13 @@ nlohmann::json slice_report(const Decomposition& c, const Decomposition& p, doub
                                {"worst", {c.outside.worst.x(), c.outside.worst.y(), c.outside.worst.z()}},
                                {"beyond_tolerance", c.outside.beyond_tolerance}};
   j["layers"]["method"] = c.method == LayerMethod::Volume ? "volume" : "surface";
+  j["layers"]["too_thin"] = {{"vertices", c.too_thin.vertices},
+                             {"max_distance_mm", c.too_thin.max_distance},
+                             {"worst", {c.too_thin.worst.x(), c.too_thin.worst.y(), c.too_thin.worst.z()}}};
   if (c.method == LayerMethod::Volume)
     j["volume_field"] = {{"voxel_mm", c.volume.voxel},
                          {"top_mm", c.volume.top},
+                         {"rise", c.volume.rise},
                          {"inside_voxels", c.volume.inside_nodes},
                          {"seed_voxels", c.volume.seed_nodes},
                          {"unreached_voxels", c.volume.unreached_nodes}};

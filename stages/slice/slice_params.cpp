@@ -21,9 +21,10 @@ std::vector<ParamSpec> param_specs() {
                    "level sets of the geodesic distance from the base inside the solid (an eikonal solve on a voxel grid)"),
       optional_number_param("volume_voxel_mm", 0.0, 10.0, "mm",
                             "voxel of the volume field (slice.layers = \"volume\"; default: process.tau_min_mm)", true),
-      number_param("volume_rise", 0.0, 0.0, 0.95, "",
+      number_param("volume_rise", slice_defaults::volume_rise, 0.0, 0.95, "",
                    "λ: the volume field plus λ times the height, so that fronts meeting head-on (a ring's top) meet "
-                   "in a valley opening upwards at atan λ from vertical, where the head fits (slice.layers = \"volume\")"),
+                   "in a valley opening upwards at atan λ from vertical, where the head fits (slice.layers = \"volume\"; "
+                   "0: the plain geodesic distance)"),
       choice_param("thickness_queries", "trees", {"trees", "grid"},
                    "what answers the thickness queries: the per-surface AABB trees alone, or the OpenVDB grid with "
                    "closest-triangle indices first (trees beyond its band); both exact, the trees about 2.5 times faster"),
@@ -38,6 +39,7 @@ DecompositionOptions options_from(const Params& p, const Params& process, const 
   o.outside_tolerance = harmonic_section.number("outside_tolerance_mm");
   o.tau_min = process.number("tau_min_mm");
   o.tau_max = process.number("tau_max_mm");
+  o.bead_width = process.number("step_over_mm");
   o.max_rectifications = static_cast<int>(p.integer("max_rectifications"));
   o.max_trimmed_share = p.number("max_trimmed_share");
   // Distances are exact whatever the voxel (closest-triangle indices + descent, trees beyond

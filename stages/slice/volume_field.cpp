@@ -267,6 +267,20 @@ double VolumeField::interpolate(const std::vector<float>& values, const Eigen::V
   return weight > 0 ? sum / weight : std::numeric_limits<double>::infinity();
 }
 
+std::optional<Eigen::Vector3d> VolumeField::gradient(const Eigen::Vector3d& p) const {
+  const double at = sample(p);
+  Eigen::Vector3d g;
+  for (int axis = 0; axis < 3; ++axis) {
+    const Eigen::Vector3d step = h * Eigen::Vector3d::Unit(axis);
+    const double plus = sample(p + step), minus = sample(p - step);
+    if (std::isfinite(plus) && std::isfinite(minus)) g(axis) = (plus - minus) / (2 * h);
+    else if (std::isfinite(plus) && std::isfinite(at)) g(axis) = (plus - at) / h;
+    else if (std::isfinite(minus) && std::isfinite(at)) g(axis) = (at - minus) / h;
+    else return std::nullopt;
+  }
+  return g;
+}
+
 VolumeField solve_volume_field(const TriangleMesh& part, double base_z, const VolumeFieldOptions& o) {
   VolumeField g;
   g.h = o.voxel;

@@ -14,14 +14,29 @@
 // Since |∇u| = 1, levels Δ apart are Δ apart everywhere (the layer thickness is the interval,
 // which Eq. 10 asks for) and every point lies right above the level below along ∇u: support
 // by construction, except where fronts from several branches meet (a crease, where ∇u jumps).
+// Where they meet head-on (the top of a ring, between a horse's legs) the last levels of both
+// face each other across a closing gap, and no printhead fits in it. The rise λ tilts every
+// level's normal up, ∇(u + λ z) = ∇u + λ e_z, so that such fronts meet in a valley opening
+// upwards, each wall atan λ from vertical, whose bottom a head near vertical can reach; the
+// levels stay supported wherever |∇u + λ e_z| > 0 (always, for λ < 1), at thickness
+// Δ / |∇u + λ e_z|: Δ / (1 + λ) rising, Δ / (1 - λ) falling. The cost: at a face turned
+// down, the layer's edge leans out by λ over what it rests on.
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "mesh.h"
 #include "process_defaults.h"
 
 namespace isolayer::slice {
+
+namespace slice_defaults {
+// The rise λ of the volume field (slice.volume_rise), chosen by measurement: at 0.6, 0.75 and
+// 0.9 on the ring, arch ring, kitten, horse, ogre and mushroom (README, "Layers that leave the
+// head room"), 0.75 (walls 36.9° from vertical) left the fewest collisions and unsupported beads.
+inline constexpr double volume_rise = 0.75;
+}  // namespace slice_defaults
 
 struct VolumeFieldOptions {
   // mm: node spacing h; slice.volume_voxel_mm, whose default "none" is process.tau_min_mm
@@ -31,7 +46,7 @@ struct VolumeFieldOptions {
   // λ, dimensionless, 0 <= λ < 1: the field returned is u + λ (z - base_z), so that where two
   // fronts meet head-on (a ring's top) their levels meet in a valley opening upwards at atan λ
   // from vertical instead of face to face; |∇| then lies in [1 - λ, 1 + λ].
-  double rise = 0;
+  double rise = slice_defaults::volume_rise;
 };
 
 // Values on a regular grid of nodes, node (i, j, k) at origin + h (i, j, k).
@@ -53,6 +68,9 @@ struct VolumeField {
   double sample(const Eigen::Vector3d& p) const { return interpolate(u, p); }
   // Trilinear interpolation of the signed distance at p (+inf off the grid).
   double sample_sdf(const Eigen::Vector3d& p) const { return interpolate(sdf, p); }
+  // The field's gradient at p (1/mm · mm = dimensionless), by central differences one node
+  // apart (one-sided where a side is unknown); nullopt where neither side is known on an axis.
+  std::optional<Eigen::Vector3d> gradient(const Eigen::Vector3d& p) const;
 
  private:
   double interpolate(const std::vector<float>& values, const Eigen::Vector3d& p) const;
