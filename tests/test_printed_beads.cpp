@@ -58,14 +58,37 @@ TEST(PrintedBeads, AStraightBeadLiesUnderItsTipOneWidthAcross) {
       EXPECT_FALSE(beads.any_within(Vec3(x, y, 1 + 1e-6), 1e-7)) << x << " " << y << ": above the tip's plane";
       EXPECT_TRUE(beads.any_within(Vec3(x, y, 1 + 1e-6), slack + 1e-6)) << x << " " << y << ": the top is flat";
     }
+  // (the balls that hold the top edges bulge 0.21 τ/2 over the side, above mid-height)
   for (double x = 0.5; x <= 9.5; x += 0.5)
     for (double side : {-1.0, 1.0}) {
-      EXPECT_FALSE(beads.any_within(Vec3(x, side * 0.4, 0.8), 0.1 - 1e-6)) << x;
-      EXPECT_TRUE(beads.any_within(Vec3(x, side * 0.4, 0.8), 0.1 + slack)) << x;
+      EXPECT_FALSE(beads.any_within(Vec3(x, side * 0.35, 0.75), 0.05 - 1e-6)) << x;
+      EXPECT_TRUE(beads.any_within(Vec3(x, side * 0.35, 0.75), 0.05 + slack)) << x;
     }
   EXPECT_FALSE(beads.any_within(Vec3(10.5, 0, 0.8), 0.3 - 1e-6));
   EXPECT_TRUE(beads.any_within(Vec3(10.5, 0, 0.8), 0.3 + slack));
   EXPECT_TRUE(beads.any_within(Vec3(5, 0, 0.8), 1e-9)) << "a point inside it";
+}
+
+// A bead under an axis tilted 57° across the path (the demo mushroom's cap under the rise):
+// the verifier's box rises on one side to its top long edge, half the width out along
+// axis × path, 0.42 mm above a 1 mm bead's tip; the balls hold that edge (they rounded it off
+// by 0.41 τ/2 before, and the path missed contacts the verifier found there) and bulge no
+// more than 0.21 τ/2 beyond it.
+TEST(PrintedBeads, ATiltedBeadsTopEdgeIsHeld) {
+  path::Stroke s = straight(0, 10, 0, 1, 0.6);
+  const Vec3 axis(0, std::sin(57 * kDeg), std::cos(57 * kDeg));
+  for (auto& a : s.axes) a = axis;
+  path::PrintedBeads beads;
+  beads.add(s, 1.0);
+  const Vec3 across = axis.cross(Vec3::UnitX());
+  for (double x = 0.5; x <= 9.5; x += 0.25)
+    for (const double side : {-1.0, 1.0}) {
+      const Vec3 edge = Vec3(x, 0, 1) + side * 0.5 * across;
+      EXPECT_TRUE(beads.any_within(edge, 0.03)) << x << " " << side;  // (the balls' 0.03 mm dip between)
+      const Vec3 out = (side * across + axis).normalized();  // outwards from the edge, between side and top
+      EXPECT_FALSE(beads.any_within(edge + 0.21 * 0.3 * out, 1e-3)) << x << " " << side;
+    }
+  EXPECT_GT(std::abs(across.z()), 0.8);  // the edge 0.42 mm above the tip on one side
 }
 
 // The nozzle cone (30°, eroded by 0.25 mm: radius 0.5 - 0.29 + h tan 30° at h up the axis)

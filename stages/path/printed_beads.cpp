@@ -55,6 +55,15 @@ void PrintedBeads::add(const Stroke& s, double width) {
         const double off = rows == 1 ? 0.0 : -half + 2 * half * j / (rows - 1);
         t.balls.push_back({centre + off * across, r, arc0 + f * length});
       }
+      // The box's two top long edges, which the rows round off by (√2 - 1) r: where the axis
+      // tilts across the path they are the bead's highest points (0.41 mm above the tip for a
+      // 1 mm bead under an axis 57° from vertical on the demo's cap), and the verifier meets
+      // them. A ball of radius r / √2 half a ball in from each holds the edge on its surface,
+      // and bulges 0.21 r over the top and the side, short of the next ring's tip.
+      if (0.5 * width > 0.5 * r)
+        for (const double side : {-1.0, 1.0})
+          t.balls.push_back({centre + 0.5 * r * axis + side * (0.5 * width - 0.5 * r) * across, r / std::numbers::sqrt2,
+                             arc0 + f * length});
     }
   }
   if (t.balls.empty()) return;
