@@ -240,7 +240,12 @@ TEST(Clearance, LeaningAxesBesideTheColumnAreTurnedClear) {
   EXPECT_GT(hits, 50u) << "the paper's axes hit the column";
 
   const Planned with = plan(l, &c);
-  EXPECT_TRUE(with.st.clearance.unresolved.empty());
+  // Every point is cleared but, at most, one at the disc's centre: there the innermost ring's
+  // beads, laid under axes turned 40-70° off the flat layer's normal, raise their top edges
+  // 0.3-0.45 mm above the tips all round the nozzle (the verifier's bead boxes, which the
+  // path's beads hold since 2026-12-18), and no axis in the cone clears both them and the column.
+  EXPECT_LE(with.st.clearance.unresolved.size(), 1u);
+  for (const auto& u : with.st.clearance.unresolved) EXPECT_LT(u.position.head<2>().norm(), 1.0) << u.position.transpose();
   EXPECT_GE(with.st.clearance.changed, hits);
   EXPECT_GT(with.st.clearance.max_change, 15 * kDeg);
   EXPECT_LE(with.st.clearance.max_change, 30 * kDeg + 48.2 * kDeg);
