@@ -38,6 +38,19 @@ TEST(RunSummary, WarnsOfPatchesNarrowerThanABead) {
   EXPECT_EQ(run::summary_lines(report).size(), 1u);
 }
 
+// Vertices in features thinner than a voxel and a bead (the cow's horn tip) are warned of, with
+// the farthest; none, no line.
+TEST(RunSummary, WarnsOfFeaturesTooThinToPrint) {
+  auto report = nlohmann::json::parse(R"({"layers": {"count": 137,
+    "too_thin": {"vertices": 2, "max_distance_mm": 1.1053, "worst": [54.576, 7.416, 58.213]}}})");
+  auto lines = run::summary_lines(report);
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[1], "warning: 2 vertices of the part lie in features thinner than a voxel and a bead and are not printed, "
+                      "up to 1.11 mm from everything printed (the farthest at (54.6, 7.4, 58.2)): layers.too_thin in report.json");
+  report["layers"]["too_thin"]["vertices"] = 0;
+  EXPECT_EQ(run::summary_lines(report).size(), 1u);
+}
+
 // The head clearance's line says how many axes left the HT cone about q' -> q for the head's
 // sake (the relaxed band) and how many points stay unresolved; none without the clearance.
 TEST(RunSummary, SaysWhatTheHeadClearanceTurnedAndRelaxed) {

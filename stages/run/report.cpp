@@ -60,6 +60,17 @@ std::vector<std::string> summary_lines(const nlohmann::json& r) {
                     (t.is_object() ? ", thickness " + number(t.value("min", 0.0), 2) + " / " + number(t.value("median", 0.0), 2) +
                                          " / " + number(t.value("max", 0.0), 2) + " mm (min / median / max)"
                                    : std::string()));
+    // Said as a warning: part of the part is not printed, below a bead's resolution (slice).
+    if (const auto& thin = at(l, "too_thin"); thin.is_object() && thin.value("vertices", 0) > 0) {
+      const auto& w = at(thin, "worst");
+      lines.push_back("warning: " + thin["vertices"].dump() + " vertices of the part lie in features thinner than a voxel and a " +
+                      "bead and are not printed, up to " + number(thin.value("max_distance_mm", 0.0), 2) +
+                      " mm from everything printed (the farthest at (" +
+                      (w.is_array() && w.size() == 3
+                           ? number(w[0].get<double>(), 1) + ", " + number(w[1].get<double>(), 1) + ", " + number(w[2].get<double>(), 1)
+                           : std::string("?")) +
+                      ")): layers.too_thin in report.json");
+    }
   }
   if (const auto& h = at(r, "ht"); h.is_object() && h.contains("curved")) {
     std::string s = "HT > " + number(h.value("threshold", 0.0), 2) + ": curved " + percent(h["curved"]) + " of boundary points (p99 " +
