@@ -68,9 +68,13 @@ def main():
     print("| model | layers | volume | coverage | outside | unsupported mm², curved / planar | colliding head moves "
           "| verdict | verify s | run s |")
     print("|---|---:|---:|---:|---:|---:|---:|---|---:|---:|")
+    seen = set()
     for m in a.model:
         path = m if os.path.sep in m else os.path.join(a.models, m)
         name = os.path.splitext(os.path.basename(m))[0]
+        if name in seen:  # two parts of one name (the demo mushroom and the public one): the folder's name too
+            name = os.path.basename(os.path.dirname(os.path.abspath(path))) + "_" + name
+        seen.add(name)
         if a.reverify:
             out = os.path.join(a.reverify, name)
             if not os.path.exists(os.path.join(out, "print.gcode")):
