@@ -8,7 +8,7 @@ add_library(isolayer_volume_field STATIC volume_field.cpp)
 target_include_directories(isolayer_volume_field PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isolayer_volume_field PUBLIC isolayer_common PRIVATE OpenVDB::openvdb)
 
-add_library(isolayer_slice_decomposition STATIC decomposition.cpp flat_levels.cpp volume_layers.cpp slice_params.cpp)
+add_library(isolayer_slice_decomposition STATIC decomposition.cpp decompose_volume.cpp flat_levels.cpp volume_layers.cpp slice_params.cpp)
 target_include_directories(isolayer_slice_decomposition PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isolayer_slice_decomposition PUBLIC isolayer_printed_part isolayer_volume_field isolayer_contours isolayer_fill
                       isolayer_harmonic isolayer_field TBB::tbb PRIVATE isolayer_meshio)
